@@ -1,4 +1,19 @@
 //! Learning layer: Soft Actor-Critic (Haarnoja et al. 2018), replay buffer, checkpoints.
 //! It sees environments only through the [`Env`] trait and knows nothing of MuJoCo.
+pub mod adam;
+pub mod bench;
+pub mod buffer;
+pub mod config;
 pub mod env;
+pub mod error;
+pub mod linalg;
+pub mod mlp;
+pub mod rng;
+pub mod sac;
+
+pub use buffer::{Batch, ReplayBuffer};
+pub use config::{EntropyCoef, SacConfig};
 pub use env::{Env, StepResult};
+pub use error::{CheckpointError, ConfigError, SacError, TrainError};
+pub use sac::{Sac, UpdateStats};
+pub use bench::{bench_sac, SacBench};

@@ -1,0 +1,84 @@
+//! Throughput benchmark of SAC updates against the GEMM roofline of the same process.
+
+use std::time::Instant;
+
+use rand::Rng;
+use serde::Serialize;
+
+use crate::buffer::{Batch, ReplayBuffer};
+use crate::config::SacConfig;
+use crate::error::SacError;
+use crate::linalg::{gemm, View};
+use crate::rng::{stream, Stream};
+use crate::sac::Sac;
+
+/// Side of the square GEMM used as the roofline reference.
+pub const ROOFLINE_GEMM_SIZE: usize = 256;
+/// Repetitions of the roofline GEMM; the best is kept.
+pub const ROOFLINE_REPS: usize = 50;
+/// Untimed updates before timing starts.
+pub const WARMUP_UPDATES: usize = 10;
+/// Transitions of random data the benchmark buffer holds.
+pub const BENCH_BUFFER: usize = 10_000;
+
+/// Result of [`bench_sac`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SacBench {
+    /// Full SAC updates per second (single thread).
+    pub updates_per_s: f64,
+    /// Best-of-reps GFLOP/s of a 256³ f32 GEMM with the networks' GEMM.
+    pub gemm_gflops: f64,
+    /// Analytic FLOPs of one update divided by the measured time per update, in GFLOP/s.
+    pub update_gflops: f64,
+    /// `update_gflops / gemm_gflops`.
+    pub roofline_fraction: f64,
+    /// Analytic FLOPs of one update (GFLOP).
+    pub gflop_per_update: f64,
+}
+
+/// Best-of-[`ROOFLINE_REPS`] GFLOP/s of an `n × n × n` f32 GEMM.
+pub fn gemm_gflops(n: usize) -> f64 {
+    let mut rng = stream(0, Stream::Init);
+    let a: Vec<f32> = (0..n * n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    let b: Vec<f32> = (0..n * n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    let mut c = vec![0.0f32; n * n];
+    let mut best = f64::INFINITY;
+    for _ in 0..ROOFLINE_REPS {
+        let t = Instant::now();
+        gemm(&mut c, View::new(&a, n, n), View::new(&b, n, n));
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    std::hint::black_box(&c);
+    2.0 * (n * n * n) as f64 / best / 1e9
+}
+
+/// Times `updates` SAC updates with hidden layers `[hidden, hidden]` on random replay data.
+pub fn bench_sac(hidden: usize, batch: usize, obs: usize, act: usize, updates: usize, seed: u64) -> Result<SacBench, SacError> {
+    let cfg = SacConfig { hidden: vec![hidden, hidden], batch, buffer_size: BENCH_BUFFER.max(batch), ..SacConfig::default() };
+    let mut sac = Sac::new(obs, act, &cfg, seed)?;
+    let mut rng = stream(seed, Stream::Sample);
+    let mut buffer = ReplayBuffer::new(obs, act, cfg.buffer_size);
+    let mut o = vec![0.0f32; obs];
+    let mut a = vec![0.0f32; act];
+    let mut o2 = vec![0.0f32; obs];
+    for _ in 0..cfg.buffer_size {
+        o.iter_mut().chain(o2.iter_mut()).for_each(|x| *x = rng.gen_range(-1.0..1.0));
+        a.iter_mut().for_each(|x| *x = rng.gen_range(-1.0..1.0));
+        buffer.push(&o, &a, rng.gen_range(-1.0..0.0), &o2, rng.gen_bool(0.01));
+    }
+    let mut b = Batch::new(batch, obs, act);
+    for _ in 0..WARMUP_UPDATES {
+        buffer.sample_into(&mut rng, &mut b);
+        sac.update(&b)?;
+    }
+    let t = Instant::now();
+    for _ in 0..updates.max(1) {
+        buffer.sample_into(&mut rng, &mut b);
+        sac.update(&b)?;
+    }
+    let per_update = t.elapsed().as_secs_f64() / updates.max(1) as f64;
+    let gflop = sac.update_flops() / 1e9;
+    let gemm = gemm_gflops(ROOFLINE_GEMM_SIZE);
+    let update_gflops = gflop / per_update;
+    Ok(SacBench { updates_per_s: 1.0 / per_update, gemm_gflops: gemm, update_gflops, roofline_fraction: update_gflops / gemm, gflop_per_update: gflop })
+}

@@ -1,0 +1,163 @@
+//! Hyperparameters of Soft Actor-Critic, with documented defaults and validation.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// How the entropy temperature α is chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum EntropyCoef {
+    /// A constant temperature α (SAC-v1 style).
+    Fixed {
+        /// The temperature; must be ≥ 0.
+        alpha: f64,
+    },
+    /// Automatic tuning of log α by gradient descent toward a target entropy (SAC-v2).
+    Auto {
+        /// α at the start of training (log α is initialised to its logarithm).
+        initial_alpha: f64,
+        /// Target entropy; `None` means the usual heuristic −|A| (minus the action dimension).
+        target_entropy: Option<f64>,
+        /// Adam learning rate of log α.
+        lr: f64,
+    },
+}
+
+impl Default for EntropyCoef {
+    /// `Auto { initial_alpha: 1.0, target_entropy: None (−|A|), lr: 3e-4 }` (SB3's `"auto"`).
+    fn default() -> Self {
+        EntropyCoef::Auto { initial_alpha: 1.0, target_entropy: None, lr: 3e-4 }
+    }
+}
+
+/// Soft Actor-Critic configuration. Every field has a default (see [`SacConfig::default`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SacConfig {
+    /// Hidden layer widths shared by actor and critics. Default `[256, 256]`.
+    pub hidden: Vec<usize>,
+    /// Minibatch size per gradient update. Default 256.
+    pub batch: usize,
+    /// Actor Adam learning rate. Default 3e-4.
+    pub actor_lr: f64,
+    /// Critic Adam learning rate (both critics). Default 3e-4.
+    pub critic_lr: f64,
+    /// Discount factor, in [0, 1). Default 0.99.
+    pub gamma: f64,
+    /// Polyak coefficient of the target critics, in (0, 1]: θ̄ ← τθ + (1−τ)θ̄. Default 0.005.
+    pub tau: f64,
+    /// Replay buffer capacity in transitions. Default 1_000_000.
+    pub buffer_size: usize,
+    /// Environment steps taken with uniform random actions before the policy acts; updates start once
+    /// the buffer holds max(batch, learning_starts) transitions. Default 5000.
+    pub learning_starts: usize,
+    /// Gradient updates per environment step (update-to-data ratio). Default 1.
+    pub updates_per_step: usize,
+    /// Actor and α are updated every `policy_delay` critic updates. Default 1 (every update).
+    pub policy_delay: usize,
+    /// Entropy temperature mode. Default automatic (see [`EntropyCoef::default`]).
+    pub entropy: EntropyCoef,
+    /// Lower bound of the actor's log standard deviation. Default −5 (CleanRL).
+    pub log_std_min: f64,
+    /// Upper bound of the actor's log standard deviation. Default 2 (CleanRL).
+    pub log_std_max: f64,
+    /// Adam β1. Default 0.9.
+    pub adam_beta1: f64,
+    /// Adam β2. Default 0.999.
+    pub adam_beta2: f64,
+    /// Adam ε. Default 1e-8.
+    pub adam_eps: f64,
+}
+
+impl Default for SacConfig {
+    fn default() -> Self {
+        SacConfig {
+            hidden: vec![256, 256],
+            batch: 256,
+            actor_lr: 3e-4,
+            critic_lr: 3e-4,
+            gamma: 0.99,
+            tau: 0.005,
+            buffer_size: 1_000_000,
+            learning_starts: 5000,
+            updates_per_step: 1,
+            policy_delay: 1,
+            entropy: EntropyCoef::default(),
+            log_std_min: -5.0,
+            log_std_max: 2.0,
+            adam_beta1: 0.9,
+            adam_beta2: 0.999,
+            adam_eps: 1e-8,
+        }
+    }
+}
+
+/// Checks that a learning rate is finite and positive.
+fn check_lr(field: &'static str, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange { field, value, expected: "finite and > 0" })
+    }
+}
+
+impl SacConfig {
+    /// Validates every field; the error names the first offending field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.hidden.is_empty() {
+            return Err(ConfigError::EmptyHidden);
+        }
+        if let Some(index) = self.hidden.iter().position(|&h| h == 0) {
+            return Err(ConfigError::ZeroHiddenWidth { index });
+        }
+        for (field, value) in [("batch", self.batch), ("updates_per_step", self.updates_per_step), ("policy_delay", self.policy_delay)] {
+            if value == 0 {
+                return Err(ConfigError::Zero { field });
+            }
+        }
+        if self.buffer_size < self.batch {
+            return Err(ConfigError::BufferSmallerThanBatch { buffer_size: self.buffer_size, batch: self.batch });
+        }
+        check_lr("actor_lr", self.actor_lr)?;
+        check_lr("critic_lr", self.critic_lr)?;
+        if !(self.gamma >= 0.0 && self.gamma < 1.0) {
+            return Err(ConfigError::OutOfRange { field: "gamma", value: self.gamma, expected: "[0, 1)" });
+        }
+        if !(self.tau > 0.0 && self.tau <= 1.0) {
+            return Err(ConfigError::OutOfRange { field: "tau", value: self.tau, expected: "(0, 1]" });
+        }
+        if !(self.log_std_min.is_finite() && self.log_std_max.is_finite() && self.log_std_min < self.log_std_max) {
+            return Err(ConfigError::OutOfRange { field: "log_std_min", value: self.log_std_min, expected: "finite and < log_std_max" });
+        }
+        if !(self.adam_beta1 >= 0.0 && self.adam_beta1 < 1.0) {
+            return Err(ConfigError::OutOfRange { field: "adam_beta1", value: self.adam_beta1, expected: "[0, 1)" });
+        }
+        if !(self.adam_beta2 >= 0.0 && self.adam_beta2 < 1.0) {
+            return Err(ConfigError::OutOfRange { field: "adam_beta2", value: self.adam_beta2, expected: "[0, 1)" });
+        }
+        if !(self.adam_eps.is_finite() && self.adam_eps > 0.0) {
+            return Err(ConfigError::OutOfRange { field: "adam_eps", value: self.adam_eps, expected: "finite and > 0" });
+        }
+        self.validate_entropy()
+    }
+
+    /// Validates the entropy-coefficient settings.
+    fn validate_entropy(&self) -> Result<(), ConfigError> {
+        match self.entropy {
+            EntropyCoef::Fixed { alpha } if !(alpha.is_finite() && alpha >= 0.0) => {
+                Err(ConfigError::OutOfRange { field: "entropy.alpha", value: alpha, expected: "finite and >= 0" })
+            }
+            EntropyCoef::Auto { initial_alpha, target_entropy, lr } => {
+                if !(initial_alpha.is_finite() && initial_alpha > 0.0) {
+                    return Err(ConfigError::OutOfRange { field: "entropy.initial_alpha", value: initial_alpha, expected: "finite and > 0" });
+                }
+                if let Some(t) = target_entropy.filter(|t| !t.is_finite()) {
+                    return Err(ConfigError::OutOfRange { field: "entropy.target_entropy", value: t, expected: "finite" });
+                }
+                check_lr("entropy.lr", lr)
+            }
+            EntropyCoef::Fixed { .. } => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! Thin row-major wrapper over faer's single-threaded GEMM.
+//!
+//! All matrices in this crate are row-major `rows × cols` slices; transposes are free stride views.
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
+
+/// A read-only row-major matrix view.
+#[derive(Clone, Copy)]
+pub struct View<'a> {
+    mat: MatRef<'a, f32>,
+}
+
+impl<'a> View<'a> {
+    /// Views `data` as a `rows × cols` row-major matrix (row stride `cols`).
+    pub fn new(data: &'a [f32], rows: usize, cols: usize) -> Self {
+        View { mat: MatRef::from_row_major_slice(&data[..rows * cols], rows, cols) }
+    }
+
+    /// Views rows `[row0, row0 + rows)` of a row-major matrix with `cols` columns.
+    pub fn rows(data: &'a [f32], cols: usize, row0: usize, rows: usize) -> Self {
+        View::new(&data[row0 * cols..(row0 + rows) * cols], rows, cols)
+    }
+
+    /// The transposed view (no copy).
+    pub fn t(self) -> Self {
+        View { mat: self.mat.transpose() }
+    }
+}
+
+/// `dst (rows × cols, row stride ld) ← a · b` (or `+=` when `accumulate`), single-threaded.
+pub fn gemm_into(dst: &mut [f32], ld: usize, a: View<'_>, b: View<'_>, accumulate: bool) {
+    let (rows, cols) = (a.mat.nrows(), b.mat.ncols());
+    let len = if rows == 0 { 0 } else { (rows - 1) * ld + cols };
+    // faer 0.22.6's `from_row_major_slice_with_stride_mut` builds a column-major view (upstream bug),
+    // so build the transposed column-major view explicitly.
+    let dst = MatMut::from_column_major_slice_with_stride_mut(&mut dst[..len], cols, rows, ld).transpose_mut();
+    let accum = if accumulate { Accum::Add } else { Accum::Replace };
+    matmul(dst, accum, a.mat, b.mat, 1.0f32, Par::Seq);
+}
+
+/// `dst (rows × cols, contiguous) ← a · b`.
+pub fn gemm(dst: &mut [f32], a: View<'_>, b: View<'_>) {
+    let cols = b.mat.ncols();
+    gemm_into(dst, cols, a, b, false);
+}

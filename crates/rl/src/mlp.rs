@@ -1,0 +1,221 @@
+//! A purpose-built multilayer perceptron with hand-written forward and backward passes.
+//!
+//! Layout: parameters live in one flat `Vec<f32>`; layer `l` stores its weight as a row-major
+//! `fan_in × fan_out` matrix followed by its bias (`fan_out`). Batches are row-major
+//! `batch × features`. Hidden layers use ReLU, the last layer is linear. Every buffer the passes need
+//! lives in an [`MlpCache`] allocated once, so forward and backward allocate nothing.
+
+use rand::Rng;
+
+use crate::linalg::{gemm, View};
+
+/// Layer widths of an MLP: `[input, hidden..., output]`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MlpShape {
+    dims: Vec<usize>,
+}
+
+impl MlpShape {
+    /// Shape with the given input width, hidden widths and output width.
+    pub fn new(input: usize, hidden: &[usize], output: usize) -> Self {
+        let mut dims = Vec::with_capacity(hidden.len() + 2);
+        dims.push(input);
+        dims.extend_from_slice(hidden);
+        dims.push(output);
+        MlpShape { dims }
+    }
+
+    /// Widths `[input, hidden..., output]`.
+    pub fn dims(&self) -> &[usize] {
+        &self.dims
+    }
+
+    /// Number of affine layers.
+    pub fn n_layers(&self) -> usize {
+        self.dims.len() - 1
+    }
+
+    /// Input width.
+    pub fn input(&self) -> usize {
+        self.dims[0]
+    }
+
+    /// Output width.
+    pub fn output(&self) -> usize {
+        self.dims[self.dims.len() - 1]
+    }
+
+    /// Offset of layer `l`'s weight in the flat parameter vector.
+    fn offset(&self, l: usize) -> usize {
+        self.dims.windows(2).take(l).map(|w| w[0] * w[1] + w[1]).sum()
+    }
+
+    /// Range of layer `l`'s weight (`fan_in × fan_out`, row-major) in the flat parameter vector.
+    pub fn weight_range(&self, l: usize) -> std::ops::Range<usize> {
+        let start = self.offset(l);
+        start..start + self.dims[l] * self.dims[l + 1]
+    }
+
+    /// Range of layer `l`'s bias in the flat parameter vector.
+    pub fn bias_range(&self, l: usize) -> std::ops::Range<usize> {
+        let start = self.weight_range(l).end;
+        start..start + self.dims[l + 1]
+    }
+
+    /// Total number of parameters.
+    pub fn n_params(&self) -> usize {
+        self.offset(self.n_layers())
+    }
+
+    /// FLOPs of one forward pass over `batch` rows (2·m·n·k per GEMM).
+    pub fn forward_flops(&self, batch: usize) -> f64 {
+        self.dims.windows(2).map(|w| 2.0 * (batch * w[0] * w[1]) as f64).sum()
+    }
+}
+
+/// Preallocated activations and gradient buffers for one batch size.
+#[derive(Debug, Clone)]
+pub struct MlpCache {
+    batch: usize,
+    /// `outs[l]`: output of layer `l` after its activation (`batch × dims[l+1]`).
+    outs: Vec<Vec<f32>>,
+    /// `dz[l]`: loss gradient w.r.t. layer `l`'s pre-activation.
+    dz: Vec<Vec<f32>>,
+}
+
+impl MlpCache {
+    /// Buffers for `shape` at exactly `batch` rows.
+    pub fn new(shape: &MlpShape, batch: usize) -> Self {
+        let outs: Vec<Vec<f32>> = shape.dims[1..].iter().map(|&d| vec![0.0; batch * d]).collect();
+        MlpCache { batch, dz: outs.clone(), outs }
+    }
+
+    /// Rows this cache holds.
+    pub fn batch(&self) -> usize {
+        self.batch
+    }
+
+    /// The network output of the last forward pass (`batch × output`).
+    pub fn output(&self) -> &[f32] {
+        self.outs.last().expect("an MLP has at least one layer")
+    }
+
+    /// The last output together with the ∂loss/∂output buffer (for heads that need both).
+    pub fn output_and_d_output(&mut self) -> (&[f32], &mut [f32]) {
+        let out = self.outs.last().expect("an MLP has at least one layer");
+        let d = self.dz.last_mut().expect("an MLP has at least one layer");
+        (out, d)
+    }
+
+    /// Where the caller writes ∂loss/∂output before calling [`Mlp::backward`].
+    pub fn d_output_mut(&mut self) -> &mut [f32] {
+        self.dz.last_mut().expect("an MLP has at least one layer")
+    }
+}
+
+/// Adds the bias to every row and optionally applies ReLU in place (fused).
+fn bias_act(out: &mut [f32], bias: &[f32], relu: bool) {
+    for row in out.chunks_exact_mut(bias.len()) {
+        for (z, &b) in row.iter_mut().zip(bias) {
+            let v = *z + b;
+            *z = if relu && v < 0.0 { 0.0 } else { v };
+        }
+    }
+}
+
+/// Sums the rows of a `batch × width` matrix into `dst`.
+fn column_sums(dst: &mut [f32], src: &[f32]) {
+    dst.fill(0.0);
+    for row in src.chunks_exact(dst.len()) {
+        for (d, &s) in dst.iter_mut().zip(row) {
+            *d += s;
+        }
+    }
+}
+
+/// Zeroes gradient entries where the ReLU output was not positive.
+fn relu_mask(grad: &mut [f32], out: &[f32]) {
+    for (g, &o) in grad.iter_mut().zip(out) {
+        if o <= 0.0 {
+            *g = 0.0;
+        }
+    }
+}
+
+/// An MLP: a shape plus its flat parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mlp {
+    shape: MlpShape,
+    /// Flat parameters (see the module docs for the layout).
+    pub params: Vec<f32>,
+}
+
+impl Mlp {
+    /// PyTorch-`Linear`-style initialisation: weights and biases ~ U(±1/√fan_in).
+    pub fn new<R: Rng>(shape: MlpShape, rng: &mut R) -> Self {
+        let mut params = vec![0.0f32; shape.n_params()];
+        for l in 0..shape.n_layers() {
+            let bound = 1.0 / (shape.dims[l] as f32).sqrt();
+            let range = shape.weight_range(l).start..shape.bias_range(l).end;
+            for p in &mut params[range] {
+                *p = rng.gen_range(-bound..bound);
+            }
+        }
+        Mlp { shape, params }
+    }
+
+    /// An MLP with the given parameters; `None` if their count does not fit the shape.
+    pub fn from_params(shape: MlpShape, params: Vec<f32>) -> Option<Self> {
+        (params.len() == shape.n_params()).then_some(Mlp { shape, params })
+    }
+
+    /// The layer widths.
+    pub fn shape(&self) -> &MlpShape {
+        &self.shape
+    }
+
+    /// Forward pass of `cache.batch()` rows of `x` (`batch × input`); the result is `cache.output()`.
+    pub fn forward(&self, x: &[f32], cache: &mut MlpCache) {
+        let (b, last) = (cache.batch, self.shape.n_layers() - 1);
+        for l in 0..=last {
+            let (fan_in, fan_out) = (self.shape.dims[l], self.shape.dims[l + 1]);
+            let (before, rest) = cache.outs.split_at_mut(l);
+            let input = if l == 0 { x } else { &before[l - 1] };
+            let w = View::new(&self.params[self.shape.weight_range(l)], fan_in, fan_out);
+            gemm(&mut rest[0], View::new(input, b, fan_in), w);
+            bias_act(&mut rest[0], &self.params[self.shape.bias_range(l)], l < last);
+        }
+    }
+
+    /// Backward pass after [`Mlp::forward`] on the same `x`, with ∂loss/∂output already written to
+    /// [`MlpCache::d_output_mut`]. Writes parameter gradients into `grads` if given (overwriting), and
+    /// ∂loss/∂x for input columns `col0..input` into `d_in` (`batch × (input − col0)`) if given.
+    pub fn backward(&self, x: &[f32], cache: &mut MlpCache, mut grads: Option<&mut [f32]>, mut d_in: Option<(&mut [f32], usize)>) {
+        let b = cache.batch;
+        for l in (0..self.shape.n_layers()).rev() {
+            let (fan_in, fan_out) = (self.shape.dims[l], self.shape.dims[l + 1]);
+            let (dz_before, dz_rest) = cache.dz.split_at_mut(l);
+            let dz = View::new(&dz_rest[0], b, fan_out);
+            let input = if l == 0 { x } else { &cache.outs[l - 1] };
+            if let Some(g) = grads.as_deref_mut() {
+                gemm(&mut g[self.shape.weight_range(l)], View::new(input, b, fan_in).t(), dz);
+                column_sums(&mut g[self.shape.bias_range(l)], &dz_rest[0]);
+            }
+            let weights = &self.params[self.shape.weight_range(l)];
+            if l > 0 {
+                gemm(&mut dz_before[l - 1], dz, View::new(weights, fan_in, fan_out).t());
+                relu_mask(&mut dz_before[l - 1], &cache.outs[l - 1]);
+            } else if let Some((d_in, col0)) = d_in.take() {
+                let w_part = View::rows(weights, fan_out, col0, fan_in - col0);
+                gemm(d_in, dz, w_part.t());
+            }
+        }
+    }
+
+    /// Polyak averaging toward `source`: θ ← τ·θ_source + (1 − τ)·θ.
+    pub fn polyak_from(&mut self, source: &Mlp, tau: f32) {
+        for (t, &s) in self.params.iter_mut().zip(&source.params) {
+            *t = tau * s + (1.0 - tau) * *t;
+        }
+    }
+}

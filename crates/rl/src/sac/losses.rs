@@ -1,0 +1,109 @@
+//! The three SAC losses and their gradients. Noise is drawn beforehand into the workspace, so each
+//! function is a deterministic function of the parameters (which the finite-difference tests rely on).
+
+use super::Sac;
+use crate::buffer::Batch;
+
+/// Writes the critic input rows `[obs ‖ act]` into `sa`.
+fn concat_rows(sa: &mut [f32], obs: &[f32], act: &[f32], obs_dim: usize, act_dim: usize) {
+    let rows = sa.chunks_exact_mut(obs_dim + act_dim).zip(obs.chunks_exact(obs_dim).zip(act.chunks_exact(act_dim)));
+    for (dst, (o, a)) in rows {
+        dst[..obs_dim].copy_from_slice(o);
+        dst[obs_dim..].copy_from_slice(a);
+    }
+}
+
+/// Temperature loss −log α·(mean log π + H̄) and its gradient w.r.t. log α (log π detached).
+pub(crate) fn alpha_loss_grad(log_alpha: f32, log_pi_mean: f32, target_entropy: f32) -> (f32, f32) {
+    let g = -(log_pi_mean + target_entropy);
+    (log_alpha * g, g)
+}
+
+impl Sac {
+    /// Bellman targets y = r + γ(1 − terminated)(min Q̄(s', a') − α log π(a'|s')) with a' ~ π(·|s')
+    /// drawn with `work.eps_next`. A terminated row gets exactly y = r; truncations are never masked.
+    pub(crate) fn critic_target(&mut self, batch: &Batch, alpha: f32) {
+        let (o, a, gamma) = (self.obs_dim, self.act_dim, self.cfg.gamma as f32);
+        let w = &mut self.work;
+        self.actor.net.forward(&batch.next_obs, &mut w.actor_b);
+        w.sample_b.eps.copy_from_slice(&w.eps_next);
+        w.sample_b.compute(w.actor_b.output(), self.bounds);
+        concat_rows(&mut w.sa, &batch.next_obs, &w.sample_b.action, o, a);
+        for (t, cache) in self.targets.iter().zip(w.critic_b.iter_mut()) {
+            t.forward(&w.sa, cache);
+        }
+        let (q1, q2) = (w.critic_b[0].output(), w.critic_b[1].output());
+        for i in 0..batch.size {
+            w.y[i] = if batch.terminated[i] > 0.5 {
+                batch.reward[i]
+            } else {
+                let soft_v = q1[i].min(q2[i]) - alpha * w.sample_b.log_prob[i];
+                batch.reward[i] + gamma * soft_v
+            };
+        }
+    }
+
+    /// Critic loss mean_b[½(Q1 − y)² + ½(Q2 − y)²] with gradients into each critic's buffer.
+    /// Needs [`Sac::critic_target`] first. Returns (loss, mean Q1).
+    pub(crate) fn critic_grads(&mut self, batch: &Batch) -> (f32, f32) {
+        let (o, a, n) = (self.obs_dim, self.act_dim, batch.size);
+        let w = &mut self.work;
+        concat_rows(&mut w.sa, &batch.obs, &batch.action, o, a);
+        let inv_n = 1.0 / n as f32;
+        let mut loss = 0.0f32;
+        let mut q_mean = 0.0f32;
+        for (i, (c, cache)) in self.critics.iter_mut().zip(w.critic_b.iter_mut()).enumerate() {
+            c.net.forward(&w.sa, cache);
+            w.q[i].copy_from_slice(cache.output());
+            for (d, (&q, &y)) in cache.d_output_mut().iter_mut().zip(w.q[i].iter().zip(&w.y)) {
+                let diff = q - y;
+                loss += 0.5 * diff * diff * inv_n;
+                *d = diff * inv_n;
+            }
+            c.net.backward(&w.sa, cache, Some(&mut c.grads), None);
+        }
+        for &q in &w.q[0] {
+            q_mean += q * inv_n;
+        }
+        (loss, q_mean)
+    }
+
+    /// Actor loss mean_b(α log π(ã|s) − min(Q1, Q2)(s, ã)), ã = tanh(μ + σ·eps_pi), with gradients
+    /// into the actor's buffer (critics are held fixed). Returns (loss, mean log π).
+    pub(crate) fn actor_grads(&mut self, batch: &Batch, alpha: f32) -> (f32, f32) {
+        let (o, a, n) = (self.obs_dim, self.act_dim, batch.size);
+        let inv_n = 1.0 / n as f32;
+        let w = &mut self.work;
+        self.actor.net.forward(&batch.obs, &mut w.actor_b);
+        w.sample_b.eps.copy_from_slice(&w.eps_pi);
+        w.sample_b.compute(w.actor_b.output(), self.bounds);
+        concat_rows(&mut w.sa, &batch.obs, &w.sample_b.action, o, a);
+        for (c, cache) in self.critics.iter().zip(w.critic_b.iter_mut()) {
+            c.net.forward(&w.sa, cache);
+        }
+        let (mut loss, mut log_pi_mean) = (0.0f32, 0.0f32);
+        let [c0, c1] = &mut w.critic_b;
+        let ((q1s, d0), (q2s, d1)) = (c0.output_and_d_output(), c1.output_and_d_output());
+        for i in 0..n {
+            let (q1, q2) = (q1s[i], q2s[i]);
+            let lp = w.sample_b.log_prob[i];
+            loss += (alpha * lp - q1.min(q2)) * inv_n;
+            log_pi_mean += lp * inv_n;
+            let first = q1 <= q2;
+            d0[i] = if first { -inv_n } else { 0.0 };
+            d1[i] = if first { 0.0 } else { -inv_n };
+        }
+        for ((c, cache), d_act) in self.critics.iter().zip(w.critic_b.iter_mut()).zip(w.d_act.iter_mut()) {
+            c.net.backward(&w.sa, cache, None, Some((d_act, o)));
+        }
+        let [da0, da1] = &mut w.d_act;
+        for (x, &y) in da0.iter_mut().zip(da1.iter()) {
+            *x += y;
+        }
+        w.d_logp.fill(alpha * inv_n);
+        let (head, d_head) = w.actor_b.output_and_d_output();
+        w.sample_b.backward(head, &w.d_act[0], &w.d_logp, self.bounds, d_head);
+        self.actor.net.backward(&batch.obs, &mut w.actor_b, Some(&mut self.actor.grads), None);
+        (loss, log_pi_mean)
+    }
+}

@@ -1,0 +1,72 @@
+//! Small rotation helpers (quaternions are (w, x, y, z); matrices are row-major 3x3 as MuJoCo stores them).
+use std::f64::consts::PI;
+
+/// Row-major rotation matrix of a unit quaternion (w, x, y, z).
+pub fn quat_to_mat(q: &[f64; 4]) -> [f64; 9] {
+    let [w, x, y, z] = *q;
+    [
+        1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y),
+    ]
+}
+
+/// Unit quaternion (w, x, y, z) of a rotation by `angle` about the world z axis.
+pub fn yaw_quat(angle: f64) -> [f64; 4] {
+    [(angle / 2.0).cos(), 0.0, 0.0, (angle / 2.0).sin()]
+}
+
+/// Z-Y-X Euler angles (roll, pitch, yaw) of a row-major rotation matrix: R = Rz(yaw) Ry(pitch) Rx(roll).
+pub fn mat_to_rpy(r: &[f64; 9]) -> [f64; 3] {
+    let pitch = (-r[6]).clamp(-1.0, 1.0).asin();
+    let roll = r[7].atan2(r[8]);
+    let yaw = r[3].atan2(r[0]);
+    [roll, pitch, yaw]
+}
+
+/// Matrix product a * b of row-major 3x3 matrices.
+pub fn mat_mul(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
+    let mut out = [0.0; 9];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i * 3 + j] = (0..3).map(|k| a[i * 3 + k] * b[k * 3 + j]).sum();
+        }
+    }
+    out
+}
+
+/// Wraps an angle to [-pi, pi).
+pub fn wrap_angle(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+/// Wraps an angle to [-pi/2, pi/2): the difference of two headings of a symmetric two-finger gripper.
+pub fn wrap_half_turn(a: f64) -> f64 {
+    (a + PI / 2.0).rem_euclid(PI) - PI / 2.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn rpy_recovers_composed_rotation() {
+        let (roll, pitch, yaw) = (0.3_f64, -0.2_f64, 1.1_f64);
+        let rx = [1.0, 0.0, 0.0, 0.0, roll.cos(), -roll.sin(), 0.0, roll.sin(), roll.cos()];
+        let ry = [pitch.cos(), 0.0, pitch.sin(), 0.0, 1.0, 0.0, -pitch.sin(), 0.0, pitch.cos()];
+        let rz = quat_to_mat(&yaw_quat(yaw));
+        let r = mat_mul(&rz, &mat_mul(&ry, &rx));
+        let rpy = mat_to_rpy(&r);
+        assert_relative_eq!(rpy[0], roll, epsilon = 1e-12);
+        assert_relative_eq!(rpy[1], pitch, epsilon = 1e-12);
+        assert_relative_eq!(rpy[2], yaw, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn wraps_headings() {
+        assert_relative_eq!(wrap_angle(3.0 * PI / 2.0), -PI / 2.0, epsilon = 1e-12);
+        assert_relative_eq!(wrap_half_turn(PI - 0.1), -0.1, epsilon = 1e-12);
+        assert_relative_eq!(wrap_half_turn(0.2), 0.2, epsilon = 1e-12);
+    }
+}
