@@ -17,3 +17,6 @@ pub use env::{Env, StepResult};
 pub use error::{CheckpointError, ConfigError, SacError, TrainError};
 pub use sac::{Sac, UpdateStats};
 pub use bench::{bench_sac, SacBench};
+pub mod toy;
+pub mod trainer;
+pub use trainer::{evaluate, Counters, EpisodeSummary, Trainer};

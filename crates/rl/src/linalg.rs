@@ -37,6 +37,25 @@ pub fn gemm_into(dst: &mut [f32], ld: usize, a: View<'_>, b: View<'_>, accumulat
     let dst = MatMut::from_column_major_slice_with_stride_mut(&mut dst[..len], cols, rows, ld).transpose_mut();
     let accum = if accumulate { Accum::Add } else { Accum::Replace };
     matmul(dst, accum, a.mat, b.mat, 1.0f32, Par::Seq);
+    clear_upper_simd_state();
+}
+
+/// Clears the upper halves of the AVX registers after faer's AVX-512 kernels, so that the crate's
+/// SSE-compiled element-wise code (and libm) does not pay the SSE/AVX transition penalty.
+#[inline]
+fn clear_upper_simd_state() {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: `vzeroupper` only requires AVX, which was just detected at runtime.
+        unsafe { avx_zeroupper() }
+    }
+}
+
+/// Executes `vzeroupper`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn avx_zeroupper() {
+    std::arch::x86_64::_mm256_zeroupper();
 }
 
 /// `dst (rows × cols, contiguous) ← a · b`.

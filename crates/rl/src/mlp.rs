@@ -113,12 +113,17 @@ impl MlpCache {
     }
 }
 
-/// Adds the bias to every row and optionally applies ReLU in place (fused).
+/// Adds the bias to every row and optionally applies ReLU in place (fused, branch-free).
 fn bias_act(out: &mut [f32], bias: &[f32], relu: bool) {
     for row in out.chunks_exact_mut(bias.len()) {
-        for (z, &b) in row.iter_mut().zip(bias) {
-            let v = *z + b;
-            *z = if relu && v < 0.0 { 0.0 } else { v };
+        if relu {
+            for (z, &b) in row.iter_mut().zip(bias) {
+                *z = (*z + b).max(0.0);
+            }
+        } else {
+            for (z, &b) in row.iter_mut().zip(bias) {
+                *z += b;
+            }
         }
     }
 }
@@ -133,12 +138,11 @@ fn column_sums(dst: &mut [f32], src: &[f32]) {
     }
 }
 
-/// Zeroes gradient entries where the ReLU output was not positive.
+/// Zeroes gradient entries where the ReLU output was not positive (branch-free select).
 fn relu_mask(grad: &mut [f32], out: &[f32]) {
     for (g, &o) in grad.iter_mut().zip(out) {
-        if o <= 0.0 {
-            *g = 0.0;
-        }
+        let keep = if o > 0.0 { u32::MAX } else { 0 };
+        *g = f32::from_bits(g.to_bits() & keep);
     }
 }
 

@@ -11,6 +11,14 @@ pub fn quat_to_mat(q: &[f64; 4]) -> [f64; 9] {
     ]
 }
 
+/// Unit quaternion (w, x, y, z) of a row-major rotation matrix (MuJoCo's `mju_mat2Quat`).
+pub fn mat_to_quat(r: &[f64; 9]) -> [f64; 4] {
+    let mut q = [0.0; 4];
+    // SAFETY: both pointers refer to live, correctly sized arrays.
+    unsafe { mujoco_rs::mujoco_c::mju_mat2Quat(&mut q, r) };
+    q
+}
+
 /// Unit quaternion (w, x, y, z) of a rotation by `angle` about the world z axis.
 pub fn yaw_quat(angle: f64) -> [f64; 4] {
     [(angle / 2.0).cos(), 0.0, 0.0, (angle / 2.0).sin()]

@@ -1,1 +1,15 @@
-pub fn placeholder() {}
+//! Tasks: the four scenes (door, stack, nut-square, nut-round), their seeded resets, the paper's observations
+//! (Table 1), the task quantities rewards need, and (in `rewards`) the reward and success formulas.
+pub mod bench;
+pub mod config;
+pub mod env;
+pub mod objects;
+pub mod observation;
+pub mod quantities;
+pub mod scenes;
+pub mod task;
+
+pub use config::EnvConfig;
+pub use env::TaskEnv;
+pub use quantities::Quantities;
+pub use task::TaskKind;

@@ -10,9 +10,17 @@
 /// ½·ln(2π).
 const HALF_LN_2PI: f32 = 0.918_938_5;
 
+/// Beyond this |x|, ln(1 + e^(−|x|)) < 1e-13 and softplus(x) is taken as max(x, 0). Besides being exact
+/// to f32 precision, this avoids libm's slow underflow path for very negative exponents.
+const SOFTPLUS_LINEAR_CUTOFF: f32 = 30.0;
+
 /// softplus(x) = ln(1 + eˣ), computed without overflow.
 pub fn softplus(x: f32) -> f32 {
-    x.max(0.0) + (-x.abs()).exp().ln_1p()
+    if x.abs() > SOFTPLUS_LINEAR_CUTOFF {
+        x.max(0.0)
+    } else {
+        x.max(0.0) + (-x.abs()).exp().ln_1p()
+    }
 }
 
 /// log(1 − tanh²u) in the numerically stable form 2(log 2 − u − softplus(−2u)).

@@ -1,0 +1,150 @@
+//! Environment configuration (TOML-loadable). Defaults follow robosuite's scenes where our scene mirrors
+//! them (see docs/simulation.md for every range).
+use serde::{Deserialize, Serialize};
+use skillchain_sim::ControllerConfig;
+use std::f64::consts::PI;
+
+/// A closed interval [lo, hi] to sample uniformly from.
+pub type Range = [f64; 2];
+
+/// Everything that defines the simulated environment of a task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvConfig {
+    /// Physics steps per control step: 25 x 2 ms = 20 Hz control (default 25).
+    pub substeps: usize,
+    /// Torque scales, bias compensation and gripper rate.
+    pub controller: ControllerConfig,
+    /// Nominal arm pose at reset, rad (default robosuite's [0, pi/16, 0, -5pi/6, 0, pi-0.2, pi/4]).
+    pub init_qpos: [f64; 7],
+    /// Std of the Gaussian noise added to each arm joint at reset, rad (default 0.02, as robosuite).
+    pub init_noise_std: f64,
+    /// Finger opening at reset, m per finger (default 0.04: fully open).
+    pub init_finger_opening: f64,
+    /// Door placement.
+    pub door: DoorPlacement,
+    /// Cube placement.
+    pub stack: StackPlacement,
+    /// Nut placement.
+    pub nut: NutPlacement,
+}
+
+/// Door assembly pose, sampled per episode (world frame, offsets from the nominal pose in door.xml).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DoorPlacement {
+    /// x offset of the door root, m (default [-0.01, 0.01]).
+    pub dx: Range,
+    /// y offset, m (default [-0.01, 0.01]).
+    pub dy: Range,
+    /// Yaw about world z, rad (default [-0.25, 0]: robosuite's 0.25 rad spread).
+    pub yaw: Range,
+}
+
+/// Cube placement on the table (robosuite Stack ranges).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StackPlacement {
+    /// x and y of each cube centre, m (default [-0.08, 0.08]).
+    pub xy: Range,
+    /// Yaw of each cube, rad (default [0, 2 pi]).
+    pub yaw: Range,
+    /// Least xy distance between the cube centres, m (default 0.0636: sum of horizontal radii).
+    pub min_separation: f64,
+    /// Table-top height, m (default 0.80).
+    pub table_z: f64,
+}
+
+/// Nut placement (robosuite NutAssembly ranges).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NutPlacement {
+    /// Nut centre x, m (default [-0.115, -0.11]).
+    pub x: Range,
+    /// Square-nut centre y, m (default [0.11, 0.225]).
+    pub y_square: Range,
+    /// Round-nut centre y, m (default [-0.225, -0.11]).
+    pub y_round: Range,
+    /// Nut yaw, rad (default [0, 2 pi]).
+    pub yaw: Range,
+    /// Table-top height, m (default 0.82).
+    pub table_z: f64,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            substeps: 25,
+            controller: ControllerConfig::default(),
+            init_qpos: [0.0, PI / 16.0, 0.0, -PI / 2.0 - PI / 3.0, 0.0, PI - 0.2, PI / 4.0],
+            init_noise_std: 0.02,
+            init_finger_opening: 0.04,
+            door: DoorPlacement::default(),
+            stack: StackPlacement::default(),
+            nut: NutPlacement::default(),
+        }
+    }
+}
+
+impl Default for DoorPlacement {
+    fn default() -> Self {
+        Self { dx: [-0.01, 0.01], dy: [-0.01, 0.01], yaw: [-0.25, 0.0] }
+    }
+}
+
+impl Default for StackPlacement {
+    fn default() -> Self {
+        Self { xy: [-0.08, 0.08], yaw: [0.0, 2.0 * PI], min_separation: 0.0636, table_z: 0.80 }
+    }
+}
+
+impl Default for NutPlacement {
+    fn default() -> Self {
+        Self { x: [-0.115, -0.11], y_square: [0.11, 0.225], y_round: [-0.225, -0.11], yaw: [0.0, 2.0 * PI], table_z: 0.82 }
+    }
+}
+
+/// An invalid configuration value, naming its key.
+#[derive(Debug, thiserror::Error)]
+#[error("invalid config value '{key}': {reason}")]
+pub struct ConfigError {
+    pub key: String,
+    pub reason: String,
+}
+
+fn check(ok: bool, key: &str, reason: &str) -> Result<(), ConfigError> {
+    if ok { Ok(()) } else { Err(ConfigError { key: key.into(), reason: reason.into() }) }
+}
+
+fn check_range(r: Range, key: &str) -> Result<(), ConfigError> {
+    check(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1], key, "must be [lo, hi] with lo <= hi, finite")
+}
+
+impl EnvConfig {
+    /// Checks every value once at load.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the first offending key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check(self.substeps >= 1, "env.substeps", "must be at least 1")?;
+        let c = &self.controller;
+        check(c.torque_scale.iter().all(|s| s.is_finite() && *s > 0.0), "env.controller.torque_scale", "must be > 0")?;
+        check(c.gripper_rate > 0.0 && c.gripper_rate.is_finite(), "env.controller.gripper_rate", "must be > 0")?;
+        check(c.max_finger_opening > 0.0 && c.max_finger_opening <= 0.04, "env.controller.max_finger_opening", "must be in (0, 0.04]")?;
+        check(self.init_qpos.iter().all(|q| q.is_finite()), "env.init_qpos", "must be finite")?;
+        check(self.init_noise_std >= 0.0, "env.init_noise_std", "must be >= 0")?;
+        check((0.0..=0.04).contains(&self.init_finger_opening), "env.init_finger_opening", "must be in [0, 0.04]")?;
+        check_range(self.door.dx, "env.door.dx")?;
+        check_range(self.door.dy, "env.door.dy")?;
+        check_range(self.door.yaw, "env.door.yaw")?;
+        check_range(self.stack.xy, "env.stack.xy")?;
+        check_range(self.stack.yaw, "env.stack.yaw")?;
+        let span = self.stack.xy[1] - self.stack.xy[0];
+        check(self.stack.min_separation >= 0.0 && self.stack.min_separation < span * std::f64::consts::SQRT_2,
+            "env.stack.min_separation", "must be >= 0 and achievable inside env.stack.xy")?;
+        check_range(self.nut.x, "env.nut.x")?;
+        check_range(self.nut.y_square, "env.nut.y_square")?;
+        check_range(self.nut.y_round, "env.nut.y_round")?;
+        check_range(self.nut.yaw, "env.nut.yaw")
+    }
+}

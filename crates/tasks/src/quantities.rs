@@ -1,0 +1,117 @@
+//! Task quantities read from the simulation: everything the observations, rewards and success checks use.
+use crate::objects::{FreeBody, ObjectHandles};
+use skillchain_sim::math::{mat_to_quat, mat_to_rpy, quat_to_mat};
+use skillchain_sim::Simulation;
+
+/// End-effector quantities common to every task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndEffector {
+    /// Grip-site position P_ee, m.
+    pub pos: [f64; 3],
+    /// Grip-site orientation Q_ee, quaternion (w, x, y, z).
+    pub quat: [f64; 4],
+    /// (roll, pitch, yaw) of the tool frame: the grip-site frame turned by pi about its x axis, so that a
+    /// gripper pointing straight down has roll = pitch = 0 and yaw = heading of its x axis.
+    pub rpy: [f64; 3],
+}
+
+/// A rigid body pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    pub pos: [f64; 3],
+    /// (w, x, y, z)
+    pub quat: [f64; 4],
+}
+
+/// Task-specific object quantities.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Objects {
+    Door {
+        /// Door handle P_h (grasp point on the lever).
+        handle_pos: [f64; 3],
+        /// Door panel centre P_d.
+        door_pos: [f64; 3],
+        /// Hinge angle Theta_i, rad.
+        hinge: f64,
+        /// Handle (latch) angle Theta_h, rad.
+        latch: f64,
+    },
+    Stack {
+        /// Target block S_b (the picked cube A).
+        block: Pose,
+        /// Base block (cube B) P_s.
+        base: Pose,
+    },
+    Nut {
+        /// Nut centre S_n.
+        nut: Pose,
+        /// Nut (roll, pitch, yaw), rad.
+        nut_rpy: [f64; 3],
+        /// Nut handle P_nh.
+        handle_pos: [f64; 3],
+        /// Peg P_p.
+        peg_pos: [f64; 3],
+    },
+}
+
+/// Everything a reward or success check may need at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantities {
+    pub ee: EndEffector,
+    pub objects: Objects,
+    /// Both finger pads touch the task's graspable object (lever, cube A or nut).
+    pub grasping: bool,
+    /// Sum over the 8 action channels of |F_i| (7 joint torques, gripper force), N.m / N (Eq. 9).
+    pub actuator_force_abs_sum: f64,
+}
+
+/// Reads the end-effector quantities.
+pub fn end_effector(sim: &Simulation) -> EndEffector {
+    let r = sim.grip_mat();
+    let tool = [r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8]];
+    EndEffector { pos: sim.grip_pos(), quat: mat_to_quat(&r), rpy: mat_to_rpy(&tool) }
+}
+
+fn free_pose(sim: &Simulation, body: &FreeBody) -> Pose {
+    let q = &sim.data().qpos()[body.qpos..body.qpos + 7];
+    Pose { pos: [q[0], q[1], q[2]], quat: [q[3], q[4], q[5], q[6]] }
+}
+
+fn pads_touch_any(sim: &Simulation, geoms: &[usize]) -> bool {
+    sim.handles().pads.iter().all(|&pad| geoms.iter().any(|&g| sim.in_contact(pad, g)))
+}
+
+/// The 8 action channels' force magnitudes: 7 arm actuators and the gripper (mean of the two servos).
+fn force_abs_sum(sim: &Simulation) -> f64 {
+    let h = sim.handles();
+    let f = sim.actuator_forces();
+    let arm: f64 = h.arm_actuator.iter().map(|&a| f[a].abs()).sum();
+    arm + 0.5 * (f[h.finger_actuator[0]].abs() + f[h.finger_actuator[1]].abs())
+}
+
+/// Reads all quantities of the current state.
+pub fn read(sim: &Simulation, objects: &ObjectHandles) -> Quantities {
+    let d = sim.data();
+    let (objects, grasping) = match objects {
+        ObjectHandles::Door(h) => (
+            Objects::Door {
+                handle_pos: d.site_xpos()[h.handle_site],
+                door_pos: d.site_xpos()[h.door_site],
+                hinge: d.qpos()[h.hinge.0],
+                latch: d.qpos()[h.latch.0],
+            },
+            pads_touch_any(sim, &[h.lever]),
+        ),
+        ObjectHandles::Stack(h) => (
+            Objects::Stack { block: free_pose(sim, &h.cube_a), base: free_pose(sim, &h.cube_b) },
+            pads_touch_any(sim, &h.cube_a.geoms),
+        ),
+        ObjectHandles::Nut(h) => {
+            let nut = free_pose(sim, &h.nut);
+            let nut_rpy = mat_to_rpy(&quat_to_mat(&nut.quat));
+            let handle_pos = d.site_xpos()[h.handle_site];
+            (Objects::Nut { nut, nut_rpy, handle_pos, peg_pos: h.peg_pos }, pads_touch_any(sim, &h.nut.geoms))
+        }
+    };
+    Quantities { ee: end_effector(sim), objects, grasping, actuator_force_abs_sum: force_abs_sum(sim) }
+}

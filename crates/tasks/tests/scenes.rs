@@ -1,0 +1,171 @@
+//! Scene-level physics and observation checks for the four tasks.
+use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::observation::layout;
+use skillchain_tasks::quantities::Objects;
+use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+use std::f64::consts::PI;
+
+fn env(task: TaskKind) -> TaskEnv {
+    let mut env = TaskEnv::new(task, EnvConfig::default()).unwrap();
+    env.reset(7);
+    env
+}
+
+#[test]
+fn every_scene_compiles_holds_still_and_stays_finite() {
+    for task in TaskKind::ALL {
+        let mut env = env(task);
+        let start = env.sim().grip_pos();
+        for _ in 0..100 {
+            env.step(&[0.0; 8]).unwrap();
+        }
+        let end = env.sim().grip_pos();
+        let drift = (0..3).map(|i| (start[i] - end[i]).powi(2)).sum::<f64>().sqrt();
+        assert!(drift < 0.01, "{task}: arm drifted {drift} m in 5 s of zero action");
+        assert!(env.observation().iter().all(|v| v.is_finite()), "{task}: non-finite observation");
+    }
+}
+
+#[test]
+fn observation_sizes_match_table_1() {
+    let expected = [(TaskKind::Door, 46), (TaskKind::Stack, 51), (TaskKind::NutSquare, 57), (TaskKind::NutRound, 57)];
+    for (task, dim) in expected {
+        assert_eq!(task.obs_dim(), dim);
+        assert_eq!(env(task).observation().len(), dim, "{task}");
+    }
+}
+
+#[test]
+fn observation_layout_slices_hold_the_named_quantities() {
+    let env = env(TaskKind::Door);
+    let obs = env.observation();
+    let l = layout(TaskKind::Door);
+    let q = env.quantities();
+    let Objects::Door { handle_pos, hinge, latch, .. } = q.objects else { panic!("door objects") };
+    let p_ee = &obs[l.range("p_ee").unwrap()];
+    let p_h = &obs[l.range("p_handle").unwrap()];
+    let diff = &obs[l.range("ee_minus_handle").unwrap()];
+    for i in 0..3 {
+        assert_eq!(p_h[i], handle_pos[i] as f32);
+        assert!((diff[i] - (p_ee[i] - p_h[i])).abs() < 1e-6);
+    }
+    assert_eq!(obs[l.range("hinge_angle").unwrap()][0], hinge as f32);
+    assert_eq!(obs[l.range("handle_angle").unwrap()][0], latch as f32);
+    let joints = env.sim().arm_q();
+    assert_eq!(obs[l.range("joint_cos").unwrap()][3], joints[3].cos() as f32);
+    let quat = &obs[l.range("q_ee").unwrap()];
+    let norm: f32 = quat.iter().map(|v| v * v).sum();
+    assert!((norm - 1.0).abs() < 1e-5);
+}
+
+#[test]
+fn same_seed_gives_bit_identical_trajectories_and_different_seeds_differ() {
+    let run = |seed: u64| {
+        let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+        env.reset(seed);
+        for t in 0..20 {
+            let a: Vec<f64> = (0..8).map(|j| ((t * 8 + j) as f64 * 0.91).sin()).collect();
+            env.step(&a).unwrap();
+        }
+        env.observation()
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3), run(4));
+}
+
+#[test]
+fn resets_randomise_within_the_configured_ranges() {
+    let cfg = EnvConfig::default();
+    let mut env = TaskEnv::new(TaskKind::Stack, cfg.clone()).unwrap();
+    let mut xs = Vec::new();
+    for seed in 0..50 {
+        env.reset(seed);
+        let Objects::Stack { block, base } = env.quantities().objects else { panic!() };
+        for p in [&block.pos, &base.pos] {
+            assert!(p[0] >= cfg.stack.xy[0] && p[0] <= cfg.stack.xy[1]);
+            assert!(p[1] >= cfg.stack.xy[0] && p[1] <= cfg.stack.xy[1]);
+        }
+        let sep = (block.pos[0] - base.pos[0]).hypot(block.pos[1] - base.pos[1]);
+        assert!(sep >= cfg.stack.min_separation);
+        xs.push(block.pos[0]);
+    }
+    let spread = xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(spread > 0.1, "placements barely vary: {spread}");
+}
+
+fn door_angles(env: &TaskEnv) -> (f64, f64) {
+    let Objects::Door { hinge, latch, .. } = env.quantities().objects else { panic!() };
+    (hinge, latch)
+}
+
+/// Pulls the door with a hinge torque (and optionally turns the handle with a latch torque) for `steps`.
+fn pull_door(env: &mut TaskEnv, hinge_torque: f64, latch_torque: f64, steps: usize) {
+    let ObjectHandles::Door(h) = env.objects().clone() else { panic!() };
+    for _ in 0..steps {
+        let f = env.sim_mut().data_mut().qfrc_applied_mut();
+        f[h.hinge.1] = hinge_torque;
+        f[h.latch.1] = latch_torque;
+        env.step(&[0.0; 8]).unwrap();
+    }
+}
+
+#[test]
+fn latched_door_does_not_open_and_turned_handle_unlocks_it() {
+    let mut env = env(TaskKind::Door);
+    pull_door(&mut env, 5.0, 0.0, 40);
+    let (hinge, _) = door_angles(&env);
+    assert!(hinge < 3f64.to_radians(), "latched door opened to {hinge} rad");
+    // 2.5 N.m beats the 1 N.m/rad latch spring: the handle turns to its stop (pi/2), past the unlock angle.
+    pull_door(&mut env, 0.0, 2.5, 20);
+    let (_, latch) = door_angles(&env);
+    assert!(latch > 5.0 * PI / 12.0 - 0.05, "handle only reached {latch}");
+    pull_door(&mut env, 5.0, 2.5, 60);
+    let (hinge, _) = door_angles(&env);
+    assert!(hinge > PI / 6.0, "unlocked door only opened to {hinge} rad");
+}
+
+#[test]
+fn handle_turned_below_the_unlock_angle_keeps_the_door_shut() {
+    let mut env = env(TaskKind::Door);
+    let ObjectHandles::Door(h) = env.objects().clone() else { panic!() };
+    // A torque that holds the spring at about 0.8 rad: short of the ~1.15 rad unlock angle.
+    pull_door(&mut env, 5.0, 0.8, 60);
+    let (hinge, latch) = door_angles(&env);
+    assert!(latch > 0.5 && latch < 1.0, "latch at {latch}");
+    assert!(hinge < 3f64.to_radians(), "door opened to {hinge} with handle at {latch}");
+    let _ = h;
+}
+
+fn nut_rest(task: TaskKind, offset_x: f64) -> ([f64; 3], [f64; 3]) {
+    let mut env = env(task);
+    let ObjectHandles::Nut(h) = env.objects().clone() else { panic!() };
+    let start = [h.peg_pos[0] + offset_x, h.peg_pos[1], 0.97];
+    env.set_free_pose(&h.nut, start, 0.3);
+    env.sim_mut().forward();
+    for _ in 0..40 {
+        env.step(&[0.0; 8]).unwrap();
+    }
+    let Objects::Nut { nut, peg_pos, .. } = env.quantities().objects else { panic!() };
+    (nut.pos, peg_pos)
+}
+
+#[test]
+fn nuts_dropped_over_their_peg_slide_down_and_seat() {
+    for task in [TaskKind::NutSquare, TaskKind::NutRound] {
+        let (nut, peg) = nut_rest(task, 0.0);
+        let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
+        let table = EnvConfig::default().nut.table_z;
+        assert!(xy < 0.012, "{task}: nut {xy} m off the peg axis");
+        assert!(nut[2] < table + 0.015, "{task}: nut stuck at z = {}", nut[2]);
+    }
+}
+
+#[test]
+fn nuts_dropped_beside_their_peg_do_not_seat() {
+    for task in [TaskKind::NutSquare, TaskKind::NutRound] {
+        let (nut, peg) = nut_rest(task, 0.06);
+        let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
+        let seated = xy < 0.012 && nut[2] < EnvConfig::default().nut.table_z + 0.015;
+        assert!(!seated, "{task}: nut seated from an off-peg drop ({nut:?})");
+    }
+}
