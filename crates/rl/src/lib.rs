@@ -17,6 +17,12 @@ pub use env::{Env, StepResult};
 pub use error::{CheckpointError, ConfigError, SacError, TrainError};
 pub use sac::{Sac, UpdateStats};
 pub use bench::{bench_sac, SacBench};
+#[cfg(test)]
+pub(crate) mod testutil;
 pub mod toy;
 pub mod trainer;
 pub use trainer::{evaluate, Counters, EpisodeSummary, Trainer};
+pub mod checkpoint;
+pub use checkpoint::{CheckpointMeta, CHECKPOINT_FILE, CHECKPOINT_FORMAT_VERSION, CHECKPOINT_META_FILE};
+pub mod policy;
+pub use policy::{Policy, PolicyMeta, POLICY_FORMAT_VERSION};

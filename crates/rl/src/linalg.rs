@@ -63,3 +63,44 @@ pub fn gemm(dst: &mut [f32], a: View<'_>, b: View<'_>) {
     let cols = b.mat.ncols();
     gemm_into(dst, cols, a, b, false);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Naive reference product with explicit index maps.
+    fn naive(m: usize, k: usize, n: usize, a: impl Fn(usize, usize) -> f32, b: impl Fn(usize, usize) -> f32) -> Vec<f32> {
+        let mut c = vec![0.0; m * n];
+        for i in 0..m {
+            for j in 0..n {
+                c[i * n + j] = (0..k).map(|l| a(i, l) * b(l, j)).sum();
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn gemm_matches_naive_for_all_transposes_and_strided_destination() {
+        let shapes = [(3, 4, 5), (57, 16, 8), (1, 7, 3), (9, 1, 9), (33, 65, 2)];
+        for (m, k, n) in shapes {
+            let a: Vec<f32> = (0..m * k).map(|i| ((i * 7 % 13) as f32) - 6.0).collect();
+            let b: Vec<f32> = (0..k * n).map(|i| ((i * 5 % 11) as f32) - 5.0).collect();
+            for (at, bt) in [(false, false), (true, false), (false, true), (true, true)] {
+                let av = if at { View::new(&a, k, m).t() } else { View::new(&a, m, k) };
+                let bv = if bt { View::new(&b, n, k).t() } else { View::new(&b, k, n) };
+                let fa = |i: usize, l: usize| if at { a[l * m + i] } else { a[i * k + l] };
+                let fb = |l: usize, j: usize| if bt { b[j * k + l] } else { b[l * n + j] };
+                let want = naive(m, k, n, fa, fb);
+                let ld = n + 3;
+                let mut dst = vec![f32::NAN; m * ld];
+                gemm_into(&mut dst, ld, av, bv, false);
+                for i in 0..m {
+                    assert_eq!(&dst[i * ld..i * ld + n], &want[i * n..(i + 1) * n], "m{m} k{k} n{n} at{at} bt{bt} row {i}");
+                    assert!(dst[i * ld + n..(i + 1) * ld].iter().all(|x| x.is_nan()), "wrote outside row {i}");
+                }
+                gemm_into(&mut dst, ld, av, bv, true);
+                assert_eq!(dst[0], 2.0 * want[0], "accumulate");
+            }
+        }
+    }
+}

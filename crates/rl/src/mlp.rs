@@ -223,3 +223,73 @@ impl Mlp {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Stream};
+    use crate::testutil::check_gradient;
+
+    /// Loss Σ c ⊙ output with fixed random coefficients.
+    fn loss(net: &Mlp, x: &[f32], cache: &mut MlpCache, coef: &[f32]) -> f32 {
+        net.forward(x, cache);
+        cache.output().iter().zip(coef).map(|(o, c)| o * c).sum()
+    }
+
+    #[test]
+    fn forward_matches_hand_computation() {
+        let shape = MlpShape::new(2, &[2], 1);
+        // layer0 W = [[1, -1], [2, 0.5]], b = [0.5, -3]; layer1 W = [[2], [1]], b = [0.25]
+        let params = vec![1.0, -1.0, 2.0, 0.5, 0.5, -3.0, 2.0, 1.0, 0.25];
+        let net = Mlp::from_params(shape.clone(), params).expect("9 params");
+        let mut cache = MlpCache::new(&shape, 1);
+        net.forward(&[1.0, 2.0], &mut cache);
+        // h = relu([1 + 4 + 0.5, -1 + 1 - 3]) = [5.5, 0]; y = 11 + 0 + 0.25
+        assert_eq!(cache.output(), &[11.25]);
+    }
+
+    #[test]
+    fn backward_matches_finite_differences() {
+        let mut rng = stream(3, Stream::Init);
+        let shape = MlpShape::new(3, &[5, 4], 2);
+        let mut net = Mlp::new(shape.clone(), &mut rng);
+        let batch = 4;
+        let x: Vec<f32> = (0..batch * 3).map(|i| (i as f32 * 0.37).sin()).collect();
+        let coef: Vec<f32> = (0..batch * 2).map(|i| (i as f32 * 0.91).cos()).collect();
+        let mut cache = MlpCache::new(&shape, batch);
+        let mut grads = vec![0.0; shape.n_params()];
+        let mut d_in = vec![0.0; batch * 2];
+        net.forward(&x, &mut cache);
+        cache.d_output_mut().copy_from_slice(&coef);
+        net.backward(&x, &mut cache, Some(&mut grads), Some((&mut d_in, 1)));
+        let n = check_gradient("params", &grads, |i, d| {
+            net.params[i] += d;
+            let l = loss(&net, &x, &mut cache, &coef);
+            net.params[i] -= d;
+            l
+        });
+        assert!(n > shape.n_params() / 3, "too few significant gradients: {n}");
+        let mut xs = x.clone();
+        let d_in_full: Vec<f32> = (0..batch * 3).filter(|i| i % 3 != 0).map(|i| d_in[i / 3 * 2 + i % 3 - 1]).collect();
+        let cols: Vec<usize> = (0..batch * 3).filter(|i| i % 3 != 0).collect();
+        check_gradient("input", &d_in_full, |j, d| {
+            xs[cols[j]] += d;
+            let l = loss(&net, &xs, &mut cache, &coef);
+            xs[cols[j]] -= d;
+            l
+        });
+    }
+
+    #[test]
+    fn polyak_update_is_exact_convex_combination() {
+        let shape = MlpShape::new(1, &[1], 1);
+        let src = Mlp::from_params(shape.clone(), vec![1.0, 2.0, 3.0, 4.0]).expect("4 params");
+        let mut dst = Mlp::from_params(shape, vec![0.0, -2.0, 3.0, 8.0]).expect("4 params");
+        dst.polyak_from(&src, 0.25);
+        assert_eq!(dst.params, vec![0.25, -1.0, 3.0, 7.0]);
+        let before = dst.clone();
+        dst.polyak_from(&src, 1.0);
+        assert_eq!(dst.params, src.params, "tau = 1 copies");
+        assert_ne!(before.params, dst.params);
+    }
+}

@@ -187,17 +187,7 @@ impl Sac {
         assert_eq!(obs.len(), self.obs_dim, "observation length");
         assert_eq!(out.len(), self.act_dim, "action length");
         let w = &mut self.work;
-        self.actor.net.forward(obs, &mut w.actor_1);
-        let head = w.actor_1.output();
-        if deterministic {
-            for (o, &m) in out.iter_mut().zip(&head[..self.act_dim]) {
-                *o = m.tanh();
-            }
-        } else {
-            fill_normal(&mut self.act_rng, &mut w.sample_1.eps);
-            w.sample_1.compute(head, self.bounds);
-            out.copy_from_slice(&w.sample_1.action);
-        }
+        crate::policy::act_with(&self.actor.net, &mut w.actor_1, &mut w.sample_1, self.bounds, &mut self.act_rng, obs, deterministic, out);
     }
 
     /// One SAC gradient update on `batch`: critics, then (every `policy_delay` updates) actor and α,

@@ -1,0 +1,46 @@
+//! `skillchain bench env|sac`: throughput figures as ratios measured in one process.
+use clap::{Args, Subcommand};
+use skillchain_tasks::bench::bench_env;
+use skillchain_tasks::TaskKind;
+
+/// Benchmarks.
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Env steps/s against raw mj_step on the same model and start state.
+    Env(EnvArgs),
+}
+
+/// Arguments of `bench env`.
+#[derive(Debug, Args)]
+pub struct EnvArgs {
+    /// Task to benchmark.
+    #[arg(long)]
+    task: TaskKind,
+    /// Control steps to run.
+    #[arg(long, default_value_t = 2000)]
+    steps: usize,
+    /// Seed of the reset and the random actions.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs a benchmark.
+pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
+    match cmd {
+        BenchCommand::Env(a) => {
+            let r = bench_env(a.task, a.steps, a.seed)?;
+            if a.json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "{}: {:.0} env steps/s, {:.0} physics steps/s ({} substeps), overhead ratio {:.3}",
+                    r.task, r.env_steps_per_s, r.physics_steps_per_s, r.substeps, r.overhead_ratio
+                );
+            }
+            Ok(())
+        }
+    }
+}

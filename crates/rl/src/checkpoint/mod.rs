@@ -1,0 +1,232 @@
+//! Full training checkpoints: one safetensors file holding every network, optimiser moment, log α,
+//! RNG state and (optionally) the replay buffer, plus a human-readable JSON copy of the metadata.
+//! The metadata inside the safetensors file is authoritative.
+
+pub(crate) mod io;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::SacConfig;
+use crate::env::Env;
+use crate::error::CheckpointError;
+use crate::rng::{rng_from_state, rng_state, RNG_STATE_BYTES};
+use crate::sac::UpdateStats;
+use crate::trainer::{Counters, Trainer};
+use io::{parse_json, read_file, write_atomic, TensorReader, TensorSet};
+
+/// Format version written and accepted by this code.
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 1;
+/// File name of the tensors inside a checkpoint directory.
+pub const CHECKPOINT_FILE: &str = "checkpoint.safetensors";
+/// File name of the human-readable metadata copy.
+pub const CHECKPOINT_META_FILE: &str = "checkpoint.json";
+/// safetensors metadata key holding [`CheckpointMeta`] as JSON.
+const META_KEY: &str = "skillchain_checkpoint";
+
+/// Replay-buffer bookkeeping stored with a checkpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BufferMeta {
+    /// Valid transitions (rows of the `buffer.*` tensors).
+    pub len: usize,
+    /// Ring write index.
+    pub next: usize,
+}
+
+/// Metadata of a training checkpoint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckpointMeta {
+    /// [`CHECKPOINT_FORMAT_VERSION`] at write time.
+    pub format_version: u32,
+    /// Observation width.
+    pub obs_dim: usize,
+    /// Action width.
+    pub act_dim: usize,
+    /// Master seed of the run.
+    pub seed: u64,
+    /// Agent configuration.
+    pub config: SacConfig,
+    /// Step and episode counters.
+    pub counters: Counters,
+    /// Gradient updates done.
+    pub updates: u64,
+    /// Adam step counts: actor, critic 0, critic 1, log α (absent for fixed α).
+    pub adam_steps: [u64; 3],
+    /// Adam step count of log α, if automatic.
+    pub alpha_adam_step: Option<u64>,
+    /// Replay buffer contents, if included.
+    pub buffer: Option<BufferMeta>,
+    /// The trainer's last update statistics.
+    pub last_update: Option<UpdateStats>,
+    /// The agent's last statistics (carried across skipped actor updates).
+    pub agent_last_stats: UpdateStats,
+}
+
+/// The five trainer/agent RNG streams and their tensor names.
+const RNG_NAMES: [&str; 5] = ["rng.update", "rng.act", "rng.sample", "rng.reset", "rng.warmup"];
+
+impl Trainer {
+    /// Writes a full checkpoint into directory `dir` (created if needed). Must be called between
+    /// episodes; with `include_buffer` the replay buffer is stored so [`Trainer::load_checkpoint`]
+    /// continues the run bit for bit.
+    pub fn save_checkpoint(&self, dir: &Path, include_buffer: bool) -> Result<PathBuf, CheckpointError> {
+        if !self.at_episode_boundary() {
+            return Err(CheckpointError::MidEpisode);
+        }
+        std::fs::create_dir_all(dir).map_err(io::io_err(dir))?;
+        let path = dir.join(CHECKPOINT_FILE);
+        let meta = self.checkpoint_meta(include_buffer);
+        let meta_json = serde_json::to_string_pretty(&meta).map_err(|e| CheckpointError::Corrupt { path: path.clone(), reason: e.to_string() })?;
+        let mut set = TensorSet::default();
+        self.agent_tensors(&mut set);
+        for (name, rng) in RNG_NAMES.iter().zip(self.rngs()) {
+            set.u8(*name, &rng_state(rng));
+        }
+        if include_buffer {
+            self.buffer_tensors(&mut set);
+        }
+        let bytes = set.serialize(HashMap::from([(META_KEY.to_string(), meta_json.clone())]), &path)?;
+        write_atomic(&path, &bytes)?;
+        write_atomic(&dir.join(CHECKPOINT_META_FILE), meta_json.as_bytes())?;
+        Ok(path)
+    }
+
+    /// Loads a checkpoint written by [`Trainer::save_checkpoint`] from directory `dir`.
+    pub fn load_checkpoint(dir: &Path) -> Result<Trainer, CheckpointError> {
+        let path = dir.join(CHECKPOINT_FILE);
+        let bytes = read_file(&path)?;
+        let reader = TensorReader::parse(&bytes, &path)?;
+        let meta: CheckpointMeta = parse_json(reader.meta(META_KEY, &path)?, &path)?;
+        if meta.format_version != CHECKPOINT_FORMAT_VERSION {
+            return Err(CheckpointError::Version { found: meta.format_version, expected: CHECKPOINT_FORMAT_VERSION });
+        }
+        let mut t = Trainer::new(meta.obs_dim, meta.act_dim, &meta.config, meta.seed)?;
+        t.restore_agent(&reader, &meta)?;
+        let mut states = Vec::with_capacity(RNG_NAMES.len());
+        for name in RNG_NAMES {
+            states.push(rng_from_state(&reader.u8_array::<RNG_STATE_BYTES>(name)?));
+        }
+        let [update, act, sample, reset, warmup]: [_; 5] = states.try_into().expect("five RNG streams");
+        (t.sac.update_rng, t.sac.act_rng, t.sample_rng, t.reset_rng, t.warmup_rng) = (update, act, sample, reset, warmup);
+        if let Some(b) = meta.buffer {
+            t.restore_buffer(&reader, b, &path)?;
+        }
+        t.counters = meta.counters;
+        t.last_update = meta.last_update;
+        Ok(t)
+    }
+
+    /// [`Trainer::load_checkpoint`] and a check that `env` has the checkpoint's dimensions.
+    pub fn resume<E: Env>(dir: &Path, env: &E) -> Result<Trainer, CheckpointError> {
+        let t = Trainer::load_checkpoint(dir)?;
+        for (what, found, expected) in [("obs_dim", t.sac.obs_dim(), env.obs_dim()), ("act_dim", t.sac.act_dim(), env.action_dim())] {
+            if found != expected {
+                return Err(CheckpointError::EnvMismatch { what, found, expected });
+            }
+        }
+        Ok(t)
+    }
+
+    fn rngs(&self) -> [&rand_chacha::ChaCha8Rng; 5] {
+        [&self.sac.update_rng, &self.sac.act_rng, &self.sample_rng, &self.reset_rng, &self.warmup_rng]
+    }
+
+    fn checkpoint_meta(&self, include_buffer: bool) -> CheckpointMeta {
+        let s = &self.sac;
+        CheckpointMeta {
+            format_version: CHECKPOINT_FORMAT_VERSION,
+            obs_dim: s.obs_dim(),
+            act_dim: s.act_dim(),
+            seed: self.seed,
+            config: s.config().clone(),
+            counters: self.counters,
+            updates: s.updates,
+            adam_steps: [s.actor.adam.t, s.critics[0].adam.t, s.critics[1].adam.t],
+            alpha_adam_step: s.alpha_adam.as_ref().map(|a| a.t),
+            buffer: include_buffer.then_some(BufferMeta { len: self.buffer.len, next: self.buffer.next }),
+            last_update: self.last_update,
+            agent_last_stats: s.last_stats,
+        }
+    }
+
+    /// Networks, Adam moments and log α of the agent.
+    fn agent_tensors(&self, set: &mut TensorSet) {
+        let s = &self.sac;
+        let a_shape = s.actor.net.shape();
+        set.net("actor", a_shape, &s.actor.net.params);
+        set.net("adam_m.actor", a_shape, &s.actor.adam.m);
+        set.net("adam_v.actor", a_shape, &s.actor.adam.v);
+        for i in 0..2 {
+            let c = &s.critics[i];
+            set.net(&format!("critic{i}"), c.net.shape(), &c.net.params);
+            set.net(&format!("target{i}"), c.net.shape(), &s.targets[i].params);
+            set.net(&format!("adam_m.critic{i}"), c.net.shape(), &c.adam.m);
+            set.net(&format!("adam_v.critic{i}"), c.net.shape(), &c.adam.v);
+        }
+        set.f32("log_alpha", vec![1], &[s.log_alpha]);
+        if let Some(a) = &s.alpha_adam {
+            set.f32("adam_m.log_alpha", vec![1], &a.m);
+            set.f32("adam_v.log_alpha", vec![1], &a.v);
+        }
+    }
+
+    /// Restores what [`Trainer::agent_tensors`] wrote.
+    fn restore_agent(&mut self, r: &TensorReader<'_>, meta: &CheckpointMeta) -> Result<(), CheckpointError> {
+        let s = &mut self.sac;
+        let a_shape = s.actor.net.shape().clone();
+        r.net_into("actor", &a_shape, &mut s.actor.net.params)?;
+        r.net_into("adam_m.actor", &a_shape, &mut s.actor.adam.m)?;
+        r.net_into("adam_v.actor", &a_shape, &mut s.actor.adam.v)?;
+        s.actor.adam.t = meta.adam_steps[0];
+        for i in 0..2 {
+            let c = &mut s.critics[i];
+            let shape = c.net.shape().clone();
+            r.net_into(&format!("critic{i}"), &shape, &mut c.net.params)?;
+            r.net_into(&format!("target{i}"), &shape, &mut s.targets[i].params)?;
+            r.net_into(&format!("adam_m.critic{i}"), &shape, &mut c.adam.m)?;
+            r.net_into(&format!("adam_v.critic{i}"), &shape, &mut c.adam.v)?;
+            c.adam.t = meta.adam_steps[1 + i];
+        }
+        let mut la = [0.0f32];
+        r.f32_into("log_alpha", &[1], &mut la)?;
+        s.log_alpha = la[0];
+        if let Some(a) = s.alpha_adam.as_mut() {
+            r.f32_into("adam_m.log_alpha", &[1], &mut a.m)?;
+            r.f32_into("adam_v.log_alpha", &[1], &mut a.v)?;
+            a.t = meta.alpha_adam_step.unwrap_or(0);
+        }
+        s.updates = meta.updates;
+        s.last_stats = meta.agent_last_stats;
+        Ok(())
+    }
+
+    /// The filled part of the replay buffer.
+    fn buffer_tensors(&self, set: &mut TensorSet) {
+        let b = &self.buffer;
+        let (n, o, a) = (b.len, b.obs_dim(), b.act_dim());
+        set.f32("buffer.obs", vec![n, o], &b.obs[..n * o]);
+        set.f32("buffer.action", vec![n, a], &b.action[..n * a]);
+        set.f32("buffer.reward", vec![n], &b.reward[..n]);
+        set.f32("buffer.next_obs", vec![n, o], &b.next_obs[..n * o]);
+        set.f32("buffer.terminated", vec![n], &b.terminated[..n]);
+    }
+
+    /// Restores what [`Trainer::buffer_tensors`] wrote.
+    fn restore_buffer(&mut self, r: &TensorReader<'_>, meta: BufferMeta, path: &Path) -> Result<(), CheckpointError> {
+        let b = &mut self.buffer;
+        if meta.len > b.capacity() || meta.next >= b.capacity() {
+            let reason = format!("buffer len {} / index {} exceed capacity {}", meta.len, meta.next, b.capacity());
+            return Err(CheckpointError::Corrupt { path: path.to_path_buf(), reason });
+        }
+        let (n, o, a) = (meta.len, b.obs_dim(), b.act_dim());
+        r.f32_into("buffer.obs", &[n, o], &mut b.obs[..n * o])?;
+        r.f32_into("buffer.action", &[n, a], &mut b.action[..n * a])?;
+        r.f32_into("buffer.reward", &[n], &mut b.reward[..n])?;
+        r.f32_into("buffer.next_obs", &[n, o], &mut b.next_obs[..n * o])?;
+        r.f32_into("buffer.terminated", &[n], &mut b.terminated[..n])?;
+        (b.len, b.next) = (meta.len, meta.next);
+        Ok(())
+    }
+}

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The test command of the README: set-up (MuJoCo library) + the whole workspace's tests in release mode
+# (physics and learning tests are compute-bound; release keeps the suite to a few minutes on 2 cores).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup-mujoco.sh"
+cd "$root"
+cargo test --release --workspace "$@"
