@@ -139,3 +139,67 @@ impl ReplayBuffer {
         self.act_dim
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Stream};
+
+    /// Pushes transition `i` whose every field encodes `i`.
+    fn push_marked(buf: &mut ReplayBuffer, i: usize) {
+        let v = i as f32;
+        buf.push(&[v, v], &[-v], v, &[v + 0.5, v + 0.5], i % 2 == 0);
+    }
+
+    #[test]
+    fn ring_wraps_and_overwrites_oldest() {
+        let mut buf = ReplayBuffer::new(2, 1, 3);
+        for i in 0..5 {
+            push_marked(&mut buf, i);
+        }
+        assert_eq!(buf.len(), 3);
+        assert_eq!(buf.next, 2);
+        // Slots hold transitions 3, 4, 2.
+        assert_eq!(buf.reward, vec![3.0, 4.0, 2.0]);
+        assert_eq!(buf.obs, vec![3.0, 3.0, 4.0, 4.0, 2.0, 2.0]);
+        assert_eq!(buf.terminated, vec![0.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn sampling_stays_within_filled_part_and_rows_are_consistent() {
+        let mut buf = ReplayBuffer::new(2, 1, 100);
+        for i in 0..10 {
+            push_marked(&mut buf, i);
+        }
+        let mut rng = stream(1, Stream::Sample);
+        let mut batch = Batch::new(64, 2, 1);
+        let mut seen = [false; 10];
+        for _ in 0..10 {
+            buf.sample_into(&mut rng, &mut batch);
+            for r in 0..batch.size {
+                let v = batch.reward[r];
+                assert!((0.0..10.0).contains(&v), "sampled an unfilled slot: {v}");
+                assert_eq!(batch.obs[2 * r], v);
+                assert_eq!(batch.action[r], -v);
+                assert_eq!(batch.next_obs[2 * r + 1], v + 0.5);
+                assert_eq!(batch.terminated[r], if v as usize % 2 == 0 { 1.0 } else { 0.0 });
+                seen[v as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|&s| s), "uniform sampling should reach every stored transition");
+    }
+
+    #[test]
+    fn same_rng_state_gives_same_batch() {
+        let mut buf = ReplayBuffer::new(2, 1, 50);
+        for i in 0..50 {
+            push_marked(&mut buf, i);
+        }
+        let (mut a, mut b) = (Batch::new(8, 2, 1), Batch::new(8, 2, 1));
+        buf.sample_into(&mut stream(4, Stream::Sample), &mut a);
+        buf.sample_into(&mut stream(4, Stream::Sample), &mut b);
+        assert_eq!(a, b);
+        buf.sample_into(&mut stream(5, Stream::Sample), &mut b);
+        assert_ne!(a, b);
+    }
+}

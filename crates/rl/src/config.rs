@@ -161,3 +161,46 @@ impl SacConfig {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_documented_values_and_valid() {
+        let c = SacConfig::default();
+        assert_eq!((c.hidden.clone(), c.batch, c.buffer_size, c.learning_starts), (vec![256, 256], 256, 1_000_000, 5000));
+        assert_eq!((c.gamma, c.tau, c.actor_lr, c.critic_lr), (0.99, 0.005, 3e-4, 3e-4));
+        c.validate().expect("defaults are valid");
+    }
+
+    #[test]
+    fn validation_names_the_offending_field() {
+        let base = SacConfig::default();
+        let field = |c: SacConfig| match c.validate() {
+            Err(ConfigError::OutOfRange { field, .. }) | Err(ConfigError::Zero { field }) => field.to_string(),
+            Err(e) => e.to_string(),
+            Ok(()) => "ok".to_string(),
+        };
+        assert_eq!(field(SacConfig { batch: 0, ..base.clone() }), "batch");
+        assert_eq!(field(SacConfig { tau: 0.0, ..base.clone() }), "tau");
+        assert_eq!(field(SacConfig { tau: 1.5, ..base.clone() }), "tau");
+        assert_eq!(field(SacConfig { gamma: 1.0, ..base.clone() }), "gamma");
+        assert_eq!(field(SacConfig { actor_lr: -1.0, ..base.clone() }), "actor_lr");
+        assert_eq!(field(SacConfig { critic_lr: 0.0, ..base.clone() }), "critic_lr");
+        assert_eq!(field(SacConfig { entropy: EntropyCoef::Auto { initial_alpha: 1.0, target_entropy: None, lr: 0.0 }, ..base.clone() }), "entropy.lr");
+        assert_eq!(SacConfig { hidden: vec![], ..base.clone() }.validate(), Err(ConfigError::EmptyHidden));
+        assert_eq!(SacConfig { buffer_size: 10, ..base.clone() }.validate(), Err(ConfigError::BufferSmallerThanBatch { buffer_size: 10, batch: 256 }));
+        assert_eq!(field(SacConfig { tau: 1.0, gamma: 0.0, ..base }), "ok");
+    }
+
+    #[test]
+    fn serde_round_trips_fills_defaults_and_rejects_unknown_fields() {
+        let c = SacConfig { entropy: EntropyCoef::Fixed { alpha: 0.1 }, ..SacConfig::default() };
+        let back: SacConfig = serde_json::from_str(&serde_json::to_string(&c).expect("serialise")).expect("parse");
+        assert_eq!(back, c);
+        let partial: SacConfig = serde_json::from_str(r#"{"batch": 64}"#).expect("partial config");
+        assert_eq!(partial, SacConfig { batch: 64, ..SacConfig::default() });
+        assert!(serde_json::from_str::<SacConfig>(r#"{"batch_size": 64}"#).is_err());
+    }
+}

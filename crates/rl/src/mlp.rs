@@ -78,7 +78,7 @@ impl MlpShape {
 pub struct MlpCache {
     batch: usize,
     /// `outs[l]`: output of layer `l` after its activation (`batch × dims[l+1]`).
-    outs: Vec<Vec<f32>>,
+    pub(crate) outs: Vec<Vec<f32>>,
     /// `dz[l]`: loss gradient w.r.t. layer `l`'s pre-activation.
     dz: Vec<Vec<f32>>,
 }

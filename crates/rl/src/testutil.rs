@@ -1,11 +1,12 @@
 //! Shared helpers for unit tests: central finite differences.
 
-/// Step of the central differences (f32 parameters, losses of order 1).
-pub const FD_STEP: f32 = 1e-3;
+/// Step of the central differences (f32 parameters, losses of order 1). Small enough not to cross
+/// ReLU kinks of the tiny test networks, large enough that f32 rounding stays below [`FD_ATOL`].
+pub const FD_STEP: f32 = 2.5e-4;
 /// Relative tolerance of gradient checks.
 pub const FD_RTOL: f32 = 2e-2;
 /// Absolute tolerance of gradient checks.
-pub const FD_ATOL: f32 = 2e-3;
+pub const FD_ATOL: f32 = 1e-3;
 
 /// Checks `analytic[i]` against (L(θᵢ + h) − L(θᵢ − h)) / 2h for every i, where
 /// `loss_with(i, delta)` must return the loss with parameter i shifted by `delta` (and restore it).

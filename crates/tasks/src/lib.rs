@@ -1,12 +1,14 @@
 //! Tasks: the four scenes (door, stack, nut-square, nut-round), their seeded resets, the paper's observations
 //! (Table 1), the task quantities rewards need, and (in `rewards`) the reward and success formulas.
 pub mod bench;
+pub mod chains;
 pub mod config;
 pub mod env;
 pub mod objects;
 pub mod observation;
 pub mod quantities;
 pub mod scenes;
+pub mod skills;
 pub mod task;
 
 pub use config::EnvConfig;

@@ -115,3 +115,68 @@ impl PolicySample {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::check_gradient;
+
+    /// Independent f64 reference: log N(u; μ, σ) − log(1 − tanh²u), using
+    /// 1 − tanh²u = sech²u = 4 / (eᵘ + e⁻ᵘ)², which stays exact for large |u|.
+    fn reference_log_prob(mu: f64, log_std: f64, u: f64) -> f64 {
+        let std = log_std.exp();
+        let z = (u - mu) / std;
+        let log_normal = -0.5 * z * z - log_std - 0.5 * (2.0 * std::f64::consts::PI).ln();
+        let log_sech2 = 4.0f64.ln() - 2.0 * (u.exp() + (-u).exp()).ln();
+        log_normal - log_sech2
+    }
+
+    #[test]
+    fn log_prob_matches_f64_reference_including_large_u() {
+        let bounds = LogStdBounds { min: -5.0, max: 2.0 };
+        // (μ, raw log-std, ε) chosen so that u spans small and large magnitudes.
+        let cases = [(0.0f32, 0.0f32, 0.0f32), (0.3, -1.0, 0.7), (-2.0, 0.5, -1.5), (6.0, 1.0, 2.0), (-12.0, -0.2, -3.0), (25.0, 2.0, 1.0), (-40.0, -3.0, 0.1)];
+        for (mu, raw, eps) in cases {
+            let mut s = PolicySample::new(1, 1);
+            s.eps[0] = eps;
+            s.compute(&[mu, raw], bounds);
+            let log_std = bounds.squash(raw);
+            let u = mu + log_std.exp() * eps;
+            let want = reference_log_prob(f64::from(mu), f64::from(log_std), f64::from(u));
+            let got = f64::from(s.log_prob[0]);
+            assert!((got - want).abs() <= 1e-4 * want.abs().max(1.0), "u = {u}: got {got}, want {want}");
+            assert!((f64::from(s.action[0]) - f64::from(u).tanh()).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn log_std_squash_respects_bounds() {
+        let b = LogStdBounds { min: -5.0, max: 2.0 };
+        assert!((b.squash(-100.0) - -5.0).abs() < 1e-6);
+        assert!((b.squash(100.0) - 2.0).abs() < 1e-6);
+        assert!((b.squash(0.0) - -1.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn head_backward_matches_finite_differences() {
+        let bounds = LogStdBounds { min: -5.0, max: 2.0 };
+        let (rows, k) = (3, 2);
+        let head: Vec<f32> = (0..rows * 2 * k).map(|i| (i as f32 * 0.77).sin() * 1.5).collect();
+        let d_action: Vec<f32> = (0..rows * k).map(|i| (i as f32 * 1.3).cos()).collect();
+        let d_log_prob = [0.4f32, -0.7, 1.1];
+        let mut s = PolicySample::new(rows, k);
+        s.eps.iter_mut().enumerate().for_each(|(i, e)| *e = (i as f32 * 2.1).sin());
+        s.compute(&head, bounds);
+        let mut d_head = vec![0.0; head.len()];
+        s.backward(&head, &d_action, &d_log_prob, bounds, &mut d_head);
+        let mut h = head.clone();
+        let mut probe = s.clone();
+        check_gradient("head", &d_head, |i, d| {
+            h[i] += d;
+            probe.compute(&h, bounds);
+            h[i] -= d;
+            let da: f32 = probe.action.iter().zip(&d_action).map(|(a, g)| a * g).sum();
+            da + probe.log_prob.iter().zip(&d_log_prob).map(|(l, g)| l * g).sum::<f32>()
+        });
+    }
+}

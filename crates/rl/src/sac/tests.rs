@@ -1,0 +1,157 @@
+//! Gradient, target and determinism tests of the SAC losses on a tiny network.
+
+use rand::Rng;
+
+use super::*;
+use crate::rng::{stream, Stream};
+use crate::testutil::check_gradient;
+
+/// obs 3, act 2, hidden [5, 4], batch 4.
+fn tiny() -> (Sac, Batch) {
+    let cfg = SacConfig { hidden: vec![5, 4], batch: 4, buffer_size: 16, ..SacConfig::default() };
+    let sac = Sac::new(3, 2, &cfg, 11).expect("valid config");
+    let mut rng = stream(99, Stream::Sample);
+    let mut b = Batch::new(4, 3, 2);
+    let mut fill = |v: &mut Vec<f32>| v.iter_mut().for_each(|x| *x = rng.gen_range(-1.0..1.0));
+    fill(&mut b.obs);
+    fill(&mut b.action);
+    fill(&mut b.reward);
+    fill(&mut b.next_obs);
+    b.terminated = vec![0.0, 1.0, 0.0, 0.0];
+    (sac, b)
+}
+
+/// Draws the update noise the way [`Sac::update`] does.
+fn draw_noise(sac: &mut Sac) {
+    fill_normal(&mut sac.update_rng, &mut sac.work.eps_next);
+    fill_normal(&mut sac.update_rng, &mut sac.work.eps_pi);
+}
+
+#[test]
+fn critic_gradients_match_finite_differences() {
+    let (mut sac, batch) = tiny();
+    draw_noise(&mut sac);
+    sac.critic_target(&batch, 0.3);
+    sac.critic_grads(&batch);
+    for c in 0..2 {
+        let analytic = sac.critics[c].grads.clone();
+        let n = check_gradient("critic", &analytic, |i, d| {
+            sac.critics[c].net.params[i] += d;
+            let loss = sac.critic_grads(&batch).0;
+            sac.critics[c].net.params[i] -= d;
+            loss
+        });
+        assert!(n > 5, "critic {c}: only {n} significant gradients");
+    }
+}
+
+#[test]
+fn actor_gradients_match_finite_differences() {
+    let (mut sac, batch) = tiny();
+    draw_noise(&mut sac);
+    let alpha = 0.7;
+    sac.actor_grads(&batch, alpha);
+    let analytic = sac.actor.grads.clone();
+    let n = check_gradient("actor", &analytic, |i, d| {
+        sac.actor.net.params[i] += d;
+        let loss = sac.actor_grads(&batch, alpha).0;
+        sac.actor.net.params[i] -= d;
+        loss
+    });
+    assert!(n > 5, "only {n} significant actor gradients");
+}
+
+#[test]
+fn alpha_gradient_matches_finite_differences() {
+    for (log_pi, target) in [(-1.3f32, -2.0f32), (3.0, -2.0)] {
+        let (_, g) = losses::alpha_loss_grad(0.4, log_pi, target);
+        check_gradient("log_alpha", &[g], |_, d| losses::alpha_loss_grad(0.4 + d, log_pi, target).0);
+        // Entropy −log π above the target must lower α (positive gradient on log α), below must raise it.
+        assert_eq!(g > 0.0, -log_pi > target, "log π {log_pi}, target {target}, gradient {g}");
+    }
+}
+
+#[test]
+fn terminated_target_is_reward_and_truncated_bootstraps() {
+    let (mut sac, mut batch) = tiny();
+    batch.reward = vec![0.5, -0.25, 1.0, 2.0];
+    batch.terminated = vec![1.0, 1.0, 0.0, 0.0];
+    draw_noise(&mut sac);
+    sac.critic_target(&batch, 0.2);
+    assert_eq!(sac.work.y[0], 0.5);
+    assert_eq!(sac.work.y[1], -0.25);
+    let gamma = sac.cfg.gamma as f32;
+    let (q1, q2) = (sac.work.critic_b[0].output()[2], sac.work.critic_b[1].output()[2]);
+    let soft = q1.min(q2) - 0.2 * sac.work.sample_b.log_prob[2];
+    assert_eq!(sac.work.y[2], 1.0 + gamma * soft, "non-terminal (e.g. truncated) rows bootstrap");
+    assert_ne!(sac.work.y[2], 1.0);
+}
+
+#[test]
+fn same_seed_is_bit_identical_and_different_seed_differs() {
+    let run = |seed: u64| {
+        let cfg = SacConfig { hidden: vec![8, 8], batch: 4, buffer_size: 16, ..SacConfig::default() };
+        let mut sac = Sac::new(3, 2, &cfg, seed).expect("valid config");
+        let (_, batch) = tiny();
+        for _ in 0..20 {
+            sac.update(&batch).expect("batch fits");
+        }
+        let mut all = sac.actor.net.params.clone();
+        for i in 0..2 {
+            all.extend_from_slice(&sac.critics[i].net.params);
+            all.extend_from_slice(&sac.targets[i].params);
+        }
+        all.push(sac.log_alpha);
+        all.extend(sac.act(&[0.1, 0.2, 0.3], false));
+        all.into_iter().map(f32::to_bits).collect::<Vec<u32>>()
+    };
+    assert_eq!(run(5), run(5));
+    assert_ne!(run(5), run(6));
+}
+
+#[test]
+fn update_moves_targets_by_polyak_average() {
+    let (mut sac, batch) = tiny();
+    let before = sac.targets[0].params.clone();
+    sac.update(&batch).expect("batch fits");
+    let tau = sac.cfg.tau as f32;
+    for ((t, &b), &c) in sac.targets[0].params.iter().zip(&before).zip(&sac.critics[0].net.params) {
+        assert_eq!(*t, tau * c + (1.0 - tau) * b);
+    }
+    assert_ne!(sac.targets[0].params, before);
+}
+
+#[test]
+fn fixed_alpha_stays_fixed_and_auto_alpha_moves() {
+    let (_, batch) = tiny();
+    let cfg = SacConfig { hidden: vec![5, 4], batch: 4, buffer_size: 16, entropy: EntropyCoef::Fixed { alpha: 0.05 }, ..SacConfig::default() };
+    let mut fixed = Sac::new(3, 2, &cfg, 1).expect("valid");
+    let (mut auto, _) = tiny();
+    for _ in 0..5 {
+        fixed.update(&batch).expect("fits");
+        auto.update(&batch).expect("fits");
+    }
+    assert!((fixed.alpha() - 0.05).abs() < 1e-7);
+    assert_ne!(auto.alpha(), 1.0);
+}
+
+#[test]
+fn wrong_batch_shape_is_a_typed_error() {
+    let (mut sac, _) = tiny();
+    let err = sac.update(&Batch::new(5, 3, 2)).unwrap_err();
+    assert_eq!(err, SacError::BatchShape { what: "batch size", expected: 4, got: 5 });
+}
+
+#[test]
+fn deterministic_action_is_tanh_of_mean_and_in_range() {
+    let (mut sac, _) = tiny();
+    let obs = [0.3, -0.2, 0.9];
+    let a = sac.act(&obs, true);
+    sac.actor.net.forward(&obs, &mut sac.work.actor_1);
+    let head = sac.work.actor_1.output();
+    assert_eq!(a, vec![head[0].tanh(), head[1].tanh()]);
+    for _ in 0..100 {
+        assert!(sac.act(&obs, false).iter().all(|x| (-1.0..=1.0).contains(x)));
+    }
+}
+

@@ -1,0 +1,94 @@
+//! Subtask chains as data: the ordered stages of each task (paper section 3) with the paper's parameters.
+use crate::skills::*;
+use crate::task::TaskKind;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// How a learned stage's gripper channel (action 8) is driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GripperMode {
+    /// The policy's own output.
+    Policy,
+    /// Held open (action -1) whatever the policy outputs: approach stages.
+    Open,
+    /// Held closed (action +1): stages that carry or turn a grasped object.
+    Closed,
+}
+
+/// One stage of a chain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageConfig {
+    /// Stage name used on the CLI, in files and logs (e.g. "reach", "turn").
+    pub name: String,
+    /// The skill and its reward/success parameters.
+    pub skill: Skill,
+    /// Gripper channel handling for learned stages (ignored by scripted ones).
+    #[serde(default = "default_gripper")]
+    pub gripper: GripperMode,
+}
+
+fn default_gripper() -> GripperMode {
+    GripperMode::Policy
+}
+
+/// Table 2, door: K = diag(-0.5, -2, -4); Eq. 12: 7.5e-5 per axis.
+const DOOR_REACH_K: [f64; 3] = [-0.5, -2.0, -4.0];
+const DOOR_REACH_SUCCESS: [f64; 3] = [7.5e-5, 7.5e-5, 7.5e-5];
+/// Table 2, other reaches, and Eq. 11 (assembly): K = diag(-2, -2, -1).
+const REACH_K: [f64; 3] = [-2.0, -2.0, -1.0];
+/// Eq. 15-17, 19, 20: (1.25e-4, 1.25e-4, 1.75e-4).
+const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
+
+fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
+    StageConfig { name: name.into(), skill, gripper }
+}
+
+fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3], require_grasp: bool) -> Skill {
+    Skill::Reach(ReachSkill { target, offset, k, success_sq, require_grasp })
+}
+
+fn grasp() -> Skill {
+    Skill::Grasp(GraspSkill { close_steps: 10 })
+}
+
+fn put(check: PutCheck, xy_tolerance: f64, z_tolerance: f64) -> Skill {
+    Skill::Put(PutSkill { check, open_steps: 10, retreat_joint: 4, retreat_action: -0.5, retreat_steps: 10, xy_tolerance, z_tolerance })
+}
+
+/// The default chain of `task`, with the paper's weights, targets and thresholds.
+pub fn default_chain(task: TaskKind) -> Vec<StageConfig> {
+    use GripperMode::{Closed, Open};
+    match task {
+        TaskKind::Door => vec![
+            stage("reach", reach(ReachTarget::DoorHandle, [0.0; 3], DOOR_REACH_K, DOOR_REACH_SUCCESS, false), Open),
+            stage("grasp", grasp(), Closed),
+            // Table 3 / Eq. 13: handle to 5 pi/12, K_o = -10, (err)^2 < 0.0025.
+            stage("turn", Skill::Turn(AngleSkill { angle: DoorAngle::Handle, target: 5.0 * PI / 12.0, k: -10.0, success_sq: 0.0025 }), Closed),
+            // Table 3 / Eq. 14: hinge to pi/6, K_o = -10, (err)^2 < 0.02.
+            stage("pull", Skill::Turn(AngleSkill { angle: DoorAngle::Hinge, target: PI / 6.0, k: -10.0, success_sq: 0.02 }), Closed),
+        ],
+        TaskKind::Stack => vec![
+            stage("reach", reach(ReachTarget::Block, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
+            stage("grasp", grasp(), Closed),
+            // "Over the base block": the held 4 cm cube's centre 5 cm above the 5 cm cube's centre.
+            stage("reach-over", reach(ReachTarget::BaseBlock, [0.0, 0.0, 0.05], REACH_K, REACH_SUCCESS, true), Closed),
+            stage("put", put(PutCheck::Stacked, 0.02, 0.005), Open),
+        ],
+        TaskKind::NutSquare | TaskKind::NutRound => {
+            let symmetry = if task == TaskKind::NutSquare { PI / 2.0 } else { 2.0 * PI };
+            vec![
+                // "Above the nut handle": 10 cm over it.
+                stage("reach-above", reach(ReachTarget::NutHandle, [0.0, 0.0, 0.1], REACH_K, REACH_SUCCESS, false), Open),
+                // Eq. 10 / 18.
+                stage("align", Skill::Align(AlignSkill { k_pitch: -1.0, k_yaw: -1.0, success_pitch_sq: 0.01, success_yaw_sq: 0.001 }), Open),
+                stage("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
+                stage("grasp", grasp(), Closed),
+                // Eq. 11 / 20.
+                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry }), Closed),
+                stage("put", put(PutCheck::Seated, 0.03, 0.05), Open),
+            ]
+        }
+    }
+}

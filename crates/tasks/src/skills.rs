@@ -1,0 +1,251 @@
+//! Subtask skills: the paper's task-specific rewards (Eq. 9-11, Tables 2-3) and success criteria
+//! (Eq. 12-20), plus the scripted grasp and put. Every weight, target and threshold is a config value whose
+//! default is the paper's; the doc comment of each names its equation.
+use crate::quantities::{Objects, Quantities};
+use serde::{Deserialize, Serialize};
+use skillchain_sim::math::wrap_half_turn;
+use std::f64::consts::PI;
+
+/// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReachTarget {
+    /// P_h, the door handle.
+    DoorHandle,
+    /// P_b, the target block (cube A).
+    Block,
+    /// P_s, the base block (cube B); "over" it via the offset.
+    BaseBlock,
+    /// P_nh, the nut handle; "above" it via the offset.
+    NutHandle,
+}
+
+/// Which angle a turning/pulling skill drives (Table 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DoorAngle {
+    /// Theta_h, the handle (latch) angle.
+    Handle,
+    /// Theta_i, the hinge angle.
+    Hinge,
+}
+
+/// Reaching: r = P_e^T K P_e + r_e with P_e = P_ee - (P_t + offset) (Eq. 9); success when every squared
+/// axis error is below its threshold (Eq. 12, 15, 16, 17, 19).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReachSkill {
+    pub target: ReachTarget,
+    /// Target offset added to the target point, m (e.g. "over the base block", "above the nut handle").
+    #[serde(default)]
+    pub offset: [f64; 3],
+    /// Diagonal of K (Table 2): door (-0.5, -2, -4), other reaches (-2, -2, -1).
+    pub k: [f64; 3],
+    /// Squared-error success thresholds per axis, m^2: door 7.5e-5 each (Eq. 12); others
+    /// (1.25e-4, 1.25e-4, 1.75e-4) (Eq. 15-17, 19).
+    pub success_sq: [f64; 3],
+    /// Success also requires the object to be held (stack reach-over, Eq. 16: "grasped the target block").
+    #[serde(default)]
+    pub require_grasp: bool,
+}
+
+/// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
+/// (Eq. 13: 0.0025 for the handle at 5 pi/12; Eq. 14: 0.02 for the hinge at pi/6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AngleSkill {
+    pub angle: DoorAngle,
+    /// Target angle Theta, rad (Table 3: 5 pi/12 turning, pi/6 pulling).
+    pub target: f64,
+    /// K_o (Table 3: -10).
+    pub k: f64,
+    /// Success threshold on the squared angle error, rad^2.
+    pub success_sq: f64,
+}
+
+/// Aligning: r = K_theta dtheta^2 + K_phi dphi^2 + r_e on the pitch and yaw differences between the tool
+/// frame and the nut (Eq. 10); success dtheta^2 < 0.01 and dphi^2 < 0.001 (Eq. 18). The yaw difference is
+/// taken modulo a half turn (the two-finger gripper is symmetric).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AlignSkill {
+    /// K_theta (Eq. 10: -1).
+    pub k_pitch: f64,
+    /// K_phi (Eq. 10: -1).
+    pub k_yaw: f64,
+    /// Eq. 18: 0.01.
+    pub success_pitch_sq: f64,
+    /// Eq. 18: 0.001.
+    pub success_yaw_sq: f64,
+}
+
+/// Assembly: r = P_e^T K P_e + r_e with P_e = P_n - (P_p + offset) (Eq. 11, K = diag(-2, -2, -1));
+/// success per axis squared error (Eq. 20: 1.25e-4, 1.25e-4, 1.75e-4). The optional orientation term
+/// `k_orientation * dyaw^2` (dyaw = nut yaw relative to the peg, modulo `symmetry`) is our extension for the
+/// square nut (paper section 6); its default 0 is the paper's reward.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AssembleSkill {
+    pub k: [f64; 3],
+    pub success_sq: [f64; 3],
+    /// Offset of the target from the peg origin, m (default 0: nut centre at the peg's mid-height, i.e.
+    /// 2 cm down the peg, which is only reachable with the nut around the peg).
+    #[serde(default)]
+    pub offset: [f64; 3],
+    /// Weight of the squared nut-yaw error (default 0 = paper).
+    #[serde(default)]
+    pub k_orientation: f64,
+    /// Rotational symmetry of the nut's hole, rad (pi/2 square, 2 pi round).
+    #[serde(default = "default_symmetry")]
+    pub symmetry: f64,
+}
+
+fn default_symmetry() -> f64 {
+    PI / 2.0
+}
+
+/// Scripted grasp: hold the arm, close the gripper for `close_steps`; success when both pads touch the
+/// object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSkill {
+    /// Control steps with gripper action +1 (default 10 = 0.5 s).
+    pub close_steps: usize,
+}
+
+/// What a put checks after releasing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PutCheck {
+    /// Cube A rests on cube B.
+    Stacked,
+    /// The nut is down around its peg.
+    Seated,
+}
+
+/// Scripted put: open the gripper for `open_steps`, then drive one joint for `retreat_steps` to back away,
+/// then check the placed state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PutSkill {
+    pub check: PutCheck,
+    /// Steps with gripper action -1 (default 10).
+    pub open_steps: usize,
+    /// Joint (1-7) moved to back away (default 4, the elbow, whose negative action lifts the hand).
+    pub retreat_joint: usize,
+    /// Action on that joint while backing away (default -0.5).
+    pub retreat_action: f64,
+    /// Steps of backing away (default 10).
+    pub retreat_steps: usize,
+    /// Stacked: largest xy offset of A from B, m (default 0.02); seated: per-axis xy tolerance around the
+    /// peg, m (default 0.03, robosuite's on-peg test).
+    pub xy_tolerance: f64,
+    /// Stacked: |z_A - z_B - (h_A + h_B)| tolerance, m (default 0.005); seated: largest nut height above
+    /// the table top, m (default 0.05, robosuite's).
+    pub z_tolerance: f64,
+}
+
+/// One skill of a chain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Skill {
+    Reach(ReachSkill),
+    Turn(AngleSkill),
+    Align(AlignSkill),
+    Assemble(AssembleSkill),
+    Grasp(GraspSkill),
+    Put(PutSkill),
+}
+
+impl Skill {
+    /// True for skills trained with SAC; grasp and put are scripted.
+    pub fn is_learned(&self) -> bool {
+        !matches!(self, Skill::Grasp(_) | Skill::Put(_))
+    }
+}
+
+fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sq_errors(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [(a[0] - b[0]).powi(2), (a[1] - b[1]).powi(2), (a[2] - b[2]).powi(2)]
+}
+
+fn weighted(k: &[f64; 3], e2: &[f64; 3]) -> f64 {
+    k[0] * e2[0] + k[1] * e2[1] + k[2] * e2[2]
+}
+
+fn below(e2: &[f64; 3], thr: &[f64; 3]) -> bool {
+    (0..3).all(|i| e2[i] < thr[i])
+}
+
+/// The reach target point of the current state (target + offset), if the scene has it.
+pub fn reach_point(target: ReachTarget, offset: &[f64; 3], q: &Quantities) -> Option<[f64; 3]> {
+    let p = match (&q.objects, target) {
+        (Objects::Door { handle_pos, .. }, ReachTarget::DoorHandle) => *handle_pos,
+        (Objects::Stack { block, .. }, ReachTarget::Block) => block.pos,
+        (Objects::Stack { base, .. }, ReachTarget::BaseBlock) => base.pos,
+        (Objects::Nut { handle_pos, .. }, ReachTarget::NutHandle) => *handle_pos,
+        _ => return None,
+    };
+    Some(add(&p, offset))
+}
+
+/// Energy term r_e = w * sum |F_i| over the 8 actuator forces (Eq. 9, w = -0.00003).
+pub fn energy_reward(weight: f64, q: &Quantities) -> f64 {
+    weight * q.actuator_force_abs_sum
+}
+
+/// Task-specific part of the reward (without r_e) and the success flag of a learned skill.
+/// Returns `None` when the skill does not fit the task's objects (a config error caught at load).
+pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
+    match skill {
+        Skill::Reach(s) => {
+            let t = reach_point(s.target, &s.offset, q)?;
+            let e2 = sq_errors(&q.ee.pos, &t);
+            Some((weighted(&s.k, &e2), below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
+        }
+        Skill::Turn(s) => {
+            let Objects::Door { hinge, latch, .. } = q.objects else { return None };
+            let theta = if s.angle == DoorAngle::Handle { latch } else { hinge };
+            let e2 = (theta - s.target).powi(2);
+            Some((s.k * e2, e2 < s.success_sq))
+        }
+        Skill::Align(s) => {
+            let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
+            let dpitch2 = (q.ee.rpy[1] - nut_rpy[1]).powi(2);
+            let dyaw2 = wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2);
+            let r = s.k_pitch * dpitch2 + s.k_yaw * dyaw2;
+            Some((r, dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq))
+        }
+        Skill::Assemble(s) => {
+            let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return None };
+            let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
+            let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
+            Some((weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw, below(&e2, &s.success_sq)))
+        }
+        Skill::Grasp(_) | Skill::Put(_) => None,
+    }
+}
+
+/// An angle reduced modulo `period` to [-period/2, period/2).
+pub fn symmetric_angle(a: f64, period: f64) -> f64 {
+    (a + period / 2.0).rem_euclid(period) - period / 2.0
+}
+
+/// The placed-state check of a put (after release and retreat).
+pub fn put_success(s: &PutSkill, q: &Quantities, table_z: f64, half_sizes: (f64, f64)) -> bool {
+    match (&q.objects, s.check) {
+        (Objects::Stack { block, base }, PutCheck::Stacked) => {
+            let xy = (block.pos[0] - base.pos[0]).hypot(block.pos[1] - base.pos[1]);
+            let dz = block.pos[2] - base.pos[2] - (half_sizes.0 + half_sizes.1);
+            xy < s.xy_tolerance && dz.abs() < s.z_tolerance && !q.grasping
+        }
+        (Objects::Nut { nut, peg_pos, .. }, PutCheck::Seated) => {
+            let near = (nut.pos[0] - peg_pos[0]).abs() < s.xy_tolerance && (nut.pos[1] - peg_pos[1]).abs() < s.xy_tolerance;
+            near && nut.pos[2] < table_z + s.z_tolerance && !q.grasping
+        }
+        _ => false,
+    }
+}

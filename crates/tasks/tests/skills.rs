@@ -1,0 +1,119 @@
+//! Reward and success formulas against hand-computed values (paper Eq. 9-20).
+use approx::assert_relative_eq;
+use skillchain_tasks::chains::default_chain;
+use skillchain_tasks::quantities::{EndEffector, Objects, Pose, Quantities};
+use skillchain_tasks::skills::{energy_reward, evaluate, put_success, Skill};
+use skillchain_tasks::TaskKind;
+use std::f64::consts::PI;
+
+fn ee(pos: [f64; 3], rpy: [f64; 3]) -> EndEffector {
+    EndEffector { pos, quat: [1.0, 0.0, 0.0, 0.0], rpy }
+}
+
+fn door_q(ee_pos: [f64; 3], handle: [f64; 3], hinge: f64, latch: f64) -> Quantities {
+    Quantities {
+        ee: ee(ee_pos, [0.0; 3]),
+        objects: Objects::Door { handle_pos: handle, door_pos: [0.0; 3], hinge, latch },
+        grasping: false,
+        actuator_force_abs_sum: 100.0,
+    }
+}
+
+fn nut_q(ee_rpy: [f64; 3], nut_pos: [f64; 3], nut_yaw: f64) -> Quantities {
+    Quantities {
+        ee: ee([0.0; 3], ee_rpy),
+        objects: Objects::Nut {
+            nut: Pose { pos: nut_pos, quat: [1.0, 0.0, 0.0, 0.0] },
+            nut_rpy: [0.0, 0.0, nut_yaw],
+            handle_pos: [0.0; 3],
+            peg_pos: [0.23, 0.10, 0.85],
+        },
+        grasping: false,
+        actuator_force_abs_sum: 0.0,
+    }
+}
+
+fn skill(task: TaskKind, name: &str) -> Skill {
+    default_chain(task).into_iter().find(|s| s.name == name).unwrap().skill
+}
+
+#[test]
+fn door_reach_reward_and_success_eq9_eq12() {
+    let s = skill(TaskKind::Door, "reach");
+    let (r, ok) = evaluate(&s, &door_q([0.0; 3], [0.1, 0.2, -0.05], 0.0, 0.0)).unwrap();
+    // -0.5*0.01 - 2*0.04 - 4*0.0025
+    assert_relative_eq!(r, -0.095, epsilon = 1e-12);
+    assert!(!ok);
+    let (_, ok) = evaluate(&s, &door_q([0.008, 0.008, -0.008], [0.0; 3], 0.0, 0.0)).unwrap();
+    assert!(ok, "6.4e-5 per axis is inside 7.5e-5");
+    let (_, ok) = evaluate(&s, &door_q([0.008, 0.009, 0.0], [0.0; 3], 0.0, 0.0)).unwrap();
+    assert!(!ok, "8.1e-5 on y is outside 7.5e-5");
+}
+
+#[test]
+fn energy_term_is_minus_3e_5_times_force_sum() {
+    assert_relative_eq!(energy_reward(-0.00003, &door_q([0.0; 3], [0.0; 3], 0.0, 0.0)), -0.003, epsilon = 1e-15);
+}
+
+#[test]
+fn turn_and_pull_rewards_table3_eq13_eq14() {
+    let turn = skill(TaskKind::Door, "turn");
+    let (r, ok) = evaluate(&turn, &door_q([0.0; 3], [0.0; 3], 0.0, 1.0)).unwrap();
+    assert_relative_eq!(r, -10.0 * (1.0 - 5.0 * PI / 12.0).powi(2), epsilon = 1e-12);
+    assert!(!ok);
+    assert!(evaluate(&turn, &door_q([0.0; 3], [0.0; 3], 0.0, 1.3)).unwrap().1);
+    let pull = skill(TaskKind::Door, "pull");
+    assert!(evaluate(&pull, &door_q([0.0; 3], [0.0; 3], 0.4, 1.3)).unwrap().1, "(0.4 - pi/6)^2 = 0.0153 < 0.02");
+    assert!(!evaluate(&pull, &door_q([0.0; 3], [0.0; 3], 0.3, 1.3)).unwrap().1, "(0.3 - pi/6)^2 = 0.050");
+}
+
+#[test]
+fn align_reward_and_success_eq10_eq18() {
+    let s = skill(TaskKind::NutSquare, "align");
+    let (r, ok) = evaluate(&s, &nut_q([0.0, 0.05, 0.02], [0.0; 3], 0.0)).unwrap();
+    assert_relative_eq!(r, -(0.0025 + 0.0004), epsilon = 1e-12);
+    assert!(ok);
+    assert!(!evaluate(&s, &nut_q([0.0, 0.05, 0.04], [0.0; 3], 0.0)).unwrap().1, "yaw^2 = 0.0016 > 0.001");
+    assert!(evaluate(&s, &nut_q([0.0, 0.0, PI + 0.01], [0.0; 3], 0.0)).unwrap().1, "half-turn symmetric");
+    assert!(!evaluate(&s, &nut_q([0.0, 0.11, 0.0], [0.0; 3], 0.0)).unwrap().1, "pitch^2 = 0.0121 > 0.01");
+}
+
+#[test]
+fn assembly_reward_and_success_eq11_eq20() {
+    let mut s = skill(TaskKind::NutSquare, "assemble");
+    let q = nut_q([0.0; 3], [0.24, 0.11, 0.86], PI / 2.0 + 0.1);
+    let (r, ok) = evaluate(&s, &q).unwrap();
+    assert_relative_eq!(r, -2e-4 - 2e-4 - 1e-4, epsilon = 1e-12);
+    assert!(ok);
+    assert!(!evaluate(&s, &nut_q([0.0; 3], [0.242, 0.10, 0.85], 0.0)).unwrap().1, "(0.012)^2 > 1.25e-4");
+    if let Skill::Assemble(a) = &mut s {
+        a.k_orientation = -1.0;
+    }
+    let (r2, _) = evaluate(&s, &q).unwrap();
+    assert_relative_eq!(r2 - r, -0.01, epsilon = 1e-9);
+}
+
+#[test]
+fn stacked_put_check() {
+    let s = skill(TaskKind::Stack, "put");
+    let stacked = |dx: f64, dz: f64, grasping: bool| Quantities {
+        ee: ee([0.0; 3], [0.0; 3]),
+        objects: Objects::Stack {
+            block: Pose { pos: [dx, 0.0, 0.825 + 0.045 + dz], quat: [1.0, 0.0, 0.0, 0.0] },
+            base: Pose { pos: [0.0, 0.0, 0.825], quat: [1.0, 0.0, 0.0, 0.0] },
+        },
+        grasping,
+        actuator_force_abs_sum: 0.0,
+    };
+    let Skill::Put(p) = &s else { panic!() };
+    assert!(put_success(p, &stacked(0.005, 0.001, false), 0.8, (0.02, 0.025)));
+    assert!(!put_success(p, &stacked(0.005, 0.001, true), 0.8, (0.02, 0.025)), "still held");
+    assert!(!put_success(p, &stacked(0.03, 0.0, false), 0.8, (0.02, 0.025)), "off the base");
+    assert!(!put_success(p, &stacked(0.0, -0.045, false), 0.8, (0.02, 0.025)), "beside, not on top");
+}
+
+#[test]
+fn skills_that_do_not_fit_the_scene_are_refused() {
+    let turn = skill(TaskKind::Door, "turn");
+    assert!(evaluate(&turn, &nut_q([0.0; 3], [0.0; 3], 0.0)).is_none());
+}
