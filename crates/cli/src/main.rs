@@ -14,6 +14,14 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Train one stage (--stage) or every learned stage of a task, each from the previous ones' states.
+    Train(commands::train::TrainArgs),
+    /// Evaluate trained policies: each stage's success rate per trial (paper Tables 4-12) and the full chain.
+    Eval(commands::eval::EvalArgs),
+    /// Redraw learning curves (PNG) from run directories, several runs overlaid.
+    Plot(commands::plot::PlotArgs),
+    /// Print the default configuration (or validate a file) as TOML.
+    Config(commands::config::ConfigArgs),
     /// List the tasks with their observation and action sizes.
     Tasks(commands::tasks::TasksArgs),
     /// Write a task's scene as one self-contained MJCF file (loadable by MuJoCo's own tools).
@@ -29,6 +37,10 @@ fn main() -> anyhow::Result<()> {
         .with_writer(std::io::stderr)
         .init();
     match Cli::parse().command {
+        Command::Train(args) => commands::train::run(&args),
+        Command::Eval(args) => commands::eval::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
+        Command::Config(args) => commands::config::run(&args),
         Command::Tasks(args) => commands::tasks::run(&args),
         Command::ExportXml(args) => commands::export::run(&args),
         Command::Bench(cmd) => commands::bench::run(&cmd),

@@ -52,10 +52,17 @@ pub fn gemm_gflops(n: usize) -> f64 {
     2.0 * (n * n * n) as f64 / best / 1e9
 }
 
-/// Times `updates` SAC updates with hidden layers `[hidden, hidden]` on random replay data.
+/// Times `updates` single-threaded SAC updates with hidden layers `[hidden, hidden]` on random replay
+/// data.
 pub fn bench_sac(hidden: usize, batch: usize, obs: usize, act: usize, updates: usize, seed: u64) -> Result<SacBench, SacError> {
     let cfg = SacConfig { hidden: vec![hidden, hidden], batch, buffer_size: BENCH_BUFFER.max(batch), ..SacConfig::default() };
-    let mut sac = Sac::new(obs, act, &cfg, seed)?;
+    bench_sac_config(&cfg, obs, act, updates, seed)
+}
+
+/// [`bench_sac`] for an arbitrary configuration (e.g. with `parallel_critics`).
+pub fn bench_sac_config(cfg: &SacConfig, obs: usize, act: usize, updates: usize, seed: u64) -> Result<SacBench, SacError> {
+    let batch = cfg.batch;
+    let mut sac = Sac::new(obs, act, cfg, seed)?;
     let mut rng = stream(seed, Stream::Sample);
     let mut buffer = ReplayBuffer::new(obs, act, cfg.buffer_size);
     let mut o = vec![0.0f32; obs];

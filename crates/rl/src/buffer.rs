@@ -148,7 +148,7 @@ mod tests {
     /// Pushes transition `i` whose every field encodes `i`.
     fn push_marked(buf: &mut ReplayBuffer, i: usize) {
         let v = i as f32;
-        buf.push(&[v, v], &[-v], v, &[v + 0.5, v + 0.5], i % 2 == 0);
+        buf.push(&[v, v], &[-v], v, &[v + 0.5, v + 0.5], i & 1 == 0);
     }
 
     #[test]
@@ -182,7 +182,7 @@ mod tests {
                 assert_eq!(batch.obs[2 * r], v);
                 assert_eq!(batch.action[r], -v);
                 assert_eq!(batch.next_obs[2 * r + 1], v + 0.5);
-                assert_eq!(batch.terminated[r], if v as usize % 2 == 0 { 1.0 } else { 0.0 });
+                assert_eq!(batch.terminated[r], if v as usize & 1 == 0 { 1.0 } else { 0.0 });
                 seen[v as usize] = true;
             }
         }

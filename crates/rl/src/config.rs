@@ -56,6 +56,9 @@ pub struct SacConfig {
     pub updates_per_step: usize,
     /// Actor and α are updated every `policy_delay` critic updates. Default 1 (every update).
     pub policy_delay: usize,
+    /// Run the two critics' forward/backward passes on two threads (`std::thread::scope`). Results are
+    /// bit-identical to the sequential path; worth it only when a second core is free. Default false.
+    pub parallel_critics: bool,
     /// Entropy temperature mode. Default automatic (see [`EntropyCoef::default`]).
     pub entropy: EntropyCoef,
     /// Lower bound of the actor's log standard deviation. Default −5 (CleanRL).
@@ -83,6 +86,7 @@ impl Default for SacConfig {
             learning_starts: 5000,
             updates_per_step: 1,
             policy_delay: 1,
+            parallel_critics: false,
             entropy: EntropyCoef::default(),
             log_std_min: -5.0,
             log_std_max: 2.0,

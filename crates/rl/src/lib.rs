@@ -1,5 +1,6 @@
 //! Learning layer: Soft Actor-Critic (Haarnoja et al. 2018), replay buffer, checkpoints.
 //! It sees environments only through the [`Env`] trait and knows nothing of MuJoCo.
+#![warn(missing_docs)]
 pub mod adam;
 pub mod bench;
 pub mod buffer;
@@ -16,7 +17,7 @@ pub use config::{EntropyCoef, SacConfig};
 pub use env::{Env, StepResult};
 pub use error::{CheckpointError, ConfigError, SacError, TrainError};
 pub use sac::{Sac, UpdateStats};
-pub use bench::{bench_sac, SacBench};
+pub use bench::{bench_sac, bench_sac_config, SacBench};
 #[cfg(test)]
 pub(crate) mod testutil;
 pub mod toy;

@@ -37,19 +37,33 @@ pub struct PolicyMeta {
     pub log_std_max: f32,
 }
 
-/// Computes one action from an actor: tanh(μ) if `deterministic`, else a squashed-Gaussian sample.
-pub(crate) fn act_with(actor: &Mlp, cache: &mut MlpCache, sample: &mut PolicySample, bounds: LogStdBounds, rng: &mut ChaCha8Rng, obs: &[f32], deterministic: bool, out: &mut [f32]) {
-    actor.forward(obs, cache);
-    let head = cache.output();
-    if deterministic {
-        let act_dim = out.len();
-        for (o, &m) in out.iter_mut().zip(&head[..act_dim]) {
-            *o = m.tanh();
+/// Single-observation buffers for computing actions without allocating.
+#[derive(Debug, Clone)]
+pub(crate) struct ActBuffers {
+    cache: MlpCache,
+    sample: PolicySample,
+}
+
+impl ActBuffers {
+    /// Buffers for an actor of `shape` with `act_dim` actions.
+    pub fn new(shape: &MlpShape, act_dim: usize) -> Self {
+        ActBuffers { cache: MlpCache::new(shape, 1), sample: PolicySample::new(1, act_dim) }
+    }
+
+    /// One action from `actor`: tanh(μ) if `deterministic`, else a squashed-Gaussian sample.
+    pub fn act(&mut self, actor: &Mlp, bounds: LogStdBounds, rng: &mut ChaCha8Rng, obs: &[f32], deterministic: bool, out: &mut [f32]) {
+        actor.forward(obs, &mut self.cache);
+        let head = self.cache.output();
+        if deterministic {
+            let act_dim = out.len();
+            for (o, &m) in out.iter_mut().zip(&head[..act_dim]) {
+                *o = m.tanh();
+            }
+        } else {
+            fill_normal(rng, &mut self.sample.eps);
+            self.sample.compute(head, bounds);
+            out.copy_from_slice(&self.sample.action);
         }
-    } else {
-        fill_normal(rng, &mut sample.eps);
-        sample.compute(head, bounds);
-        out.copy_from_slice(&sample.action);
     }
 }
 
@@ -58,8 +72,7 @@ pub(crate) fn act_with(actor: &Mlp, cache: &mut MlpCache, sample: &mut PolicySam
 pub struct Policy {
     meta: PolicyMeta,
     actor: Mlp,
-    cache: MlpCache,
-    sample: PolicySample,
+    buffers: ActBuffers,
     rng: ChaCha8Rng,
 }
 
@@ -78,8 +91,7 @@ impl Policy {
         reader.net_into(ACTOR_PREFIX, &shape, &mut params)?;
         let actor = Mlp::from_params(shape.clone(), params).expect("parameter count matches the shape");
         Ok(Policy {
-            cache: MlpCache::new(&shape, 1),
-            sample: PolicySample::new(1, meta.act_dim),
+            buffers: ActBuffers::new(&shape, meta.act_dim),
             rng: stream(seed, Stream::Act),
             actor,
             meta,
@@ -101,7 +113,7 @@ impl Policy {
         assert_eq!(obs.len(), self.meta.obs_dim, "observation length");
         assert_eq!(out.len(), self.meta.act_dim, "action length");
         let bounds = LogStdBounds { min: self.meta.log_std_min, max: self.meta.log_std_max };
-        act_with(&self.actor, &mut self.cache, &mut self.sample, bounds, &mut self.rng, obs, deterministic, out);
+        self.buffers.act(&self.actor, bounds, &mut self.rng, obs, deterministic, out);
     }
 
     /// Dimensions and architecture of the policy.

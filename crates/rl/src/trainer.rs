@@ -240,3 +240,63 @@ pub fn evaluate<E: Env>(agent: &mut Sac, env: &mut E, seeds: &[u64], determinist
     }
     Ok(returns)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::toy::PointMass;
+
+    fn small_config(learning_starts: usize) -> SacConfig {
+        SacConfig { hidden: vec![8, 8], batch: 16, buffer_size: 1000, learning_starts, ..SacConfig::default() }
+    }
+
+    #[test]
+    fn truncation_stores_real_final_obs_and_is_not_terminal() {
+        let mut env = PointMass::new(0.1, 5);
+        let mut t = Trainer::new(4, 2, &small_config(100), 1).expect("valid");
+        let s = t.run_episodes(&mut env, 1).expect("toy env").remove(0);
+        assert!(s.truncated && !s.terminated);
+        assert_eq!((s.length, s.episode, t.episodes(), t.env_steps()), (5, 0, 1, 5));
+        let last = t.buffer.len() - 1;
+        assert_eq!(&t.buffer.next_obs[last * 4..last * 4 + 4], s.final_obs.as_slice());
+        assert_eq!(t.buffer.terminated[last], 0.0);
+        assert!(t.at_episode_boundary());
+    }
+
+    #[test]
+    fn termination_is_stored_as_terminal() {
+        let mut env = PointMass::new(0.1, 200);
+        env.goal_radius = 10.0; // any position is "at the goal": the first step terminates
+        let mut t = Trainer::new(4, 2, &small_config(100), 1).expect("valid");
+        let s = t.step(&mut env).expect("toy env").expect("episode ended");
+        assert!(s.terminated && !s.truncated);
+        assert_eq!(t.buffer.terminated[0], 1.0);
+    }
+
+    #[test]
+    fn updates_start_at_learning_starts_and_follow_update_ratio() {
+        let mut env = PointMass::new(0.1, 50);
+        let cfg = SacConfig { updates_per_step: 2, ..small_config(40) };
+        let mut t = Trainer::new(4, 2, &cfg, 1).expect("valid");
+        for _ in 0..39 {
+            t.step(&mut env).expect("toy env");
+        }
+        assert_eq!(t.updates(), 0);
+        t.step(&mut env).expect("toy env");
+        assert_eq!(t.updates(), 2);
+        for _ in 0..10 {
+            t.step(&mut env).expect("toy env");
+        }
+        assert_eq!(t.updates(), 22);
+    }
+
+    #[test]
+    fn reset_seeds_come_from_the_trainer_stream() {
+        let env = PointMass::new(0.1, 3);
+        let run = |seed| Trainer::new(4, 2, &small_config(100), seed).expect("valid").run_episodes(&mut env.clone(), 3).expect("toy env");
+        let (a, b) = (run(4), run(4));
+        assert_eq!(a, b);
+        assert_ne!(a[0].reset_seed, a[1].reset_seed);
+        assert_ne!(run(5)[0].reset_seed, a[0].reset_seed);
+    }
+}

@@ -27,6 +27,11 @@ pub struct StageConfig {
     /// Gripper channel handling for learned stages (ignored by scripted ones).
     #[serde(default = "default_gripper")]
     pub gripper: GripperMode,
+    /// Training budget in episodes for a learned stage; the default is the paper's (section 5: door reach
+    /// 3000, turn 2000, pull 2000; stack reaches 5000 each; nut reach-above 2000, align 2000, reach-handle
+    /// 6000, assemble 10000). Training stops earlier at the success bar. `None` for scripted stages.
+    #[serde(default)]
+    pub episodes: Option<usize>,
 }
 
 fn default_gripper() -> GripperMode {
@@ -42,7 +47,22 @@ const REACH_K: [f64; 3] = [-2.0, -2.0, -1.0];
 const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
 
 fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
-    StageConfig { name: name.into(), skill, gripper }
+    let episodes = paper_budget(name, &skill);
+    StageConfig { name: name.into(), skill, gripper, episodes }
+}
+
+/// The paper's episode budget of each learned stage (section 5).
+fn paper_budget(name: &str, skill: &Skill) -> Option<usize> {
+    if !skill.is_learned() {
+        return None;
+    }
+    Some(match (name, skill) {
+        ("reach", Skill::Reach(r)) if r.target == ReachTarget::DoorHandle => 3000,
+        ("reach" | "reach-over", _) => 5000,
+        ("reach-handle", _) => 6000,
+        ("assemble", _) => 10000,
+        _ => 2000,
+    })
 }
 
 fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3], require_grasp: bool) -> Skill {

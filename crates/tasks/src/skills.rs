@@ -162,6 +162,46 @@ impl Skill {
     pub fn is_learned(&self) -> bool {
         !matches!(self, Skill::Grasp(_) | Skill::Put(_))
     }
+
+    /// Checks the parameters: reward weights finite and <= 0 (costs), thresholds finite and > 0, step
+    /// counts >= 1, joints in 1..=7.
+    ///
+    /// # Errors
+    /// A message naming the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        let cost = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x <= 0.0), name, "must be finite and <= 0");
+        let thr = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x > 0.0), name, "must be finite and > 0");
+        match self {
+            Skill::Reach(s) => {
+                cost("k", &s.k)?;
+                thr("success_sq", &s.success_sq)?;
+                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
+            }
+            Skill::Turn(s) => {
+                cost("k", &[s.k])?;
+                thr("success_sq", &[s.success_sq])?;
+                ok(s.target.is_finite(), "target", "must be finite")
+            }
+            Skill::Align(s) => {
+                cost("k_pitch/k_yaw", &[s.k_pitch, s.k_yaw])?;
+                thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])
+            }
+            Skill::Assemble(s) => {
+                cost("k/k_orientation", &[s.k[0], s.k[1], s.k[2], s.k_orientation])?;
+                thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])
+            }
+            Skill::Grasp(s) => ok(s.close_steps >= 1, "close_steps", "must be >= 1"),
+            Skill::Put(s) => {
+                ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
+                ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
+                thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
+            }
+        }
+    }
+}
+
+fn ok(cond: bool, field: &str, reason: &str) -> Result<(), String> {
+    if cond { Ok(()) } else { Err(format!("{field} {reason}")) }
 }
 
 fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {

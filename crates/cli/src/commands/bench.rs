@@ -8,6 +8,31 @@ use skillchain_tasks::TaskKind;
 pub enum BenchCommand {
     /// Env steps/s against raw mj_step on the same model and start state.
     Env(EnvArgs),
+    /// SAC gradient updates/s and the fraction of the GEMM roofline they reach.
+    Sac(SacArgs),
+}
+
+/// Arguments of `bench sac`.
+#[derive(Debug, Args)]
+pub struct SacArgs {
+    /// Hidden width of both hidden layers.
+    #[arg(long, default_value_t = 256)]
+    hidden: usize,
+    /// Minibatch size.
+    #[arg(long, default_value_t = 256)]
+    batch: usize,
+    /// Observation size.
+    #[arg(long, default_value_t = 57)]
+    obs: usize,
+    /// Action size.
+    #[arg(long, default_value_t = 8)]
+    act: usize,
+    /// Timed updates.
+    #[arg(long, default_value_t = 300)]
+    updates: usize,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Arguments of `bench env`.
@@ -38,6 +63,18 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
                 println!(
                     "{}: {:.0} env steps/s, {:.0} physics steps/s ({} substeps), overhead ratio {:.3}",
                     r.task, r.env_steps_per_s, r.physics_steps_per_s, r.substeps, r.overhead_ratio
+                );
+            }
+            Ok(())
+        }
+        BenchCommand::Sac(a) => {
+            let r = skillchain_rl::bench_sac(a.hidden, a.batch, a.obs, a.act, a.updates, 0)?;
+            if a.json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "hidden {} batch {}: {:.1} updates/s, {:.1} GFLOP/s of {:.1} GEMM GFLOP/s (roofline fraction {:.2})",
+                    a.hidden, a.batch, r.updates_per_s, r.update_gflops, r.gemm_gflops, r.roofline_fraction
                 );
             }
             Ok(())

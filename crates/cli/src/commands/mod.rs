@@ -1,4 +1,9 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod common;
+pub mod config;
+pub mod eval;
 pub mod export;
+pub mod plot;
 pub mod tasks;
+pub mod train;

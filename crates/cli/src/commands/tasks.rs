@@ -2,6 +2,8 @@
 use clap::Args;
 use serde::Serialize;
 use skillchain_sim::simulation::ACTION_DIM;
+use super::common::resolve_config;
+use skillchain_pipeline::eval::kind_name;
 use skillchain_tasks::TaskKind;
 
 /// Arguments of `tasks`.
@@ -10,6 +12,9 @@ pub struct TasksArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Read the chains from this config file.
+    #[arg(long)]
+    config: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -17,20 +22,34 @@ struct TaskInfo {
     task: &'static str,
     obs_dim: usize,
     action_dim: usize,
+    stages: Vec<StageInfo>,
+}
+
+#[derive(Debug, Serialize)]
+struct StageInfo {
+    name: String,
+    kind: &'static str,
 }
 
 /// Prints every task.
 pub fn run(args: &TasksArgs) -> anyhow::Result<()> {
+    let cfg = resolve_config(args.config.as_deref(), None)?;
     let infos: Vec<TaskInfo> = TaskKind::ALL
         .into_iter()
-        .map(|t| TaskInfo { task: t.name(), obs_dim: t.obs_dim(), action_dim: ACTION_DIM })
+        .map(|t| TaskInfo {
+            task: t.name(),
+            obs_dim: t.obs_dim(),
+            action_dim: ACTION_DIM,
+            stages: cfg.chains.of(t).iter().map(|s| StageInfo { name: s.name.clone(), kind: kind_name(s.skill.is_learned()) }).collect(),
+        })
         .collect();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&infos)?);
     } else {
-        println!("{:<12} {:>7} {:>10}", "task", "obs_dim", "action_dim");
+        println!("{:<12} {:>7} {:>10}  stages", "task", "obs_dim", "action_dim");
         for i in &infos {
-            println!("{:<12} {:>7} {:>10}", i.task, i.obs_dim, i.action_dim);
+            let stages: Vec<String> = i.stages.iter().map(|s| format!("{} ({})", s.name, s.kind)).collect();
+            println!("{:<12} {:>7} {:>10}  {}", i.task, i.obs_dim, i.action_dim, stages.join(" -> "));
         }
     }
     Ok(())

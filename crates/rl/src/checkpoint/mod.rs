@@ -129,6 +129,12 @@ impl Trainer {
         Ok(t)
     }
 
+    /// Exact states of the five RNG streams (update, act, sample, reset, warm-up), for diagnostics
+    /// and reproducibility checks.
+    pub fn rng_states(&self) -> [[u8; RNG_STATE_BYTES]; 5] {
+        self.rngs().map(rng_state)
+    }
+
     fn rngs(&self) -> [&rand_chacha::ChaCha8Rng; 5] {
         [&self.sac.update_rng, &self.sac.act_rng, &self.sample_rng, &self.reset_rng, &self.warmup_rng]
     }

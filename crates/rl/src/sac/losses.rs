@@ -1,5 +1,6 @@
 //! The three SAC losses and their gradients. Noise is drawn beforehand into the workspace, so each
 //! function is a deterministic function of the parameters (which the finite-difference tests rely on).
+//! Per-critic work runs through [`run_pair`], sequentially or on two threads with identical results.
 
 use super::Sac;
 use crate::buffer::Batch;
@@ -10,6 +11,20 @@ fn concat_rows(sa: &mut [f32], obs: &[f32], act: &[f32], obs_dim: usize, act_dim
     for (dst, (o, a)) in rows {
         dst[..obs_dim].copy_from_slice(o);
         dst[obs_dim..].copy_from_slice(a);
+    }
+}
+
+/// Applies `f` to both items, on two threads if `parallel`; results keep their order.
+pub(crate) fn run_pair<A: Send, R: Send>(parallel: bool, pair: [A; 2], f: impl Fn(A) -> R + Sync) -> [R; 2] {
+    let [a, b] = pair;
+    if parallel {
+        std::thread::scope(|s| {
+            let handle = s.spawn(|| f(b));
+            let ra = f(a);
+            [ra, handle.join().expect("critic worker panicked")]
+        })
+    } else {
+        [f(a), f(b)]
     }
 }
 
@@ -29,9 +44,9 @@ impl Sac {
         w.sample_b.eps.copy_from_slice(&w.eps_next);
         w.sample_b.compute(w.actor_b.output(), self.bounds);
         concat_rows(&mut w.sa, &batch.next_obs, &w.sample_b.action, o, a);
-        for (t, cache) in self.targets.iter().zip(w.critic_b.iter_mut()) {
-            t.forward(&w.sa, cache);
-        }
+        let [c0, c1] = &mut w.critic_b;
+        let sa = &w.sa;
+        run_pair(self.cfg.parallel_critics, [(&self.targets[0], c0), (&self.targets[1], c1)], |(t, cache)| t.forward(sa, cache));
         let (q1, q2) = (w.critic_b[0].output(), w.critic_b[1].output());
         for i in 0..batch.size {
             w.y[i] = if batch.terminated[i] > 0.5 {
@@ -50,39 +65,46 @@ impl Sac {
         let w = &mut self.work;
         concat_rows(&mut w.sa, &batch.obs, &batch.action, o, a);
         let inv_n = 1.0 / n as f32;
-        let mut loss = 0.0f32;
-        let mut q_mean = 0.0f32;
-        for (i, (c, cache)) in self.critics.iter_mut().zip(w.critic_b.iter_mut()).enumerate() {
-            c.net.forward(&w.sa, cache);
-            w.q[i].copy_from_slice(cache.output());
-            for (d, (&q, &y)) in cache.d_output_mut().iter_mut().zip(w.q[i].iter().zip(&w.y)) {
+        let (sa, y) = (&w.sa, &w.y);
+        let [t0, t1] = &mut self.critics;
+        let [c0, c1] = &mut w.critic_b;
+        let losses = run_pair(self.cfg.parallel_critics, [(t0, c0), (t1, c1)], |(c, cache)| {
+            c.net.forward(sa, cache);
+            let (q, d) = cache.output_and_d_output();
+            let mut loss = 0.0f32;
+            for ((d, &q), &y) in d.iter_mut().zip(q).zip(y) {
                 let diff = q - y;
                 loss += 0.5 * diff * diff * inv_n;
                 *d = diff * inv_n;
             }
-            c.net.backward(&w.sa, cache, Some(&mut c.grads), None);
-        }
-        for &q in &w.q[0] {
-            q_mean += q * inv_n;
-        }
-        (loss, q_mean)
+            c.net.backward(sa, cache, Some(&mut c.grads), None);
+            loss
+        });
+        let q_mean = w.critic_b[0].output().iter().map(|q| q * inv_n).sum();
+        (losses[0] + losses[1], q_mean)
+    }
+
+    /// Adam steps of both critics.
+    pub(crate) fn critic_steps(&mut self) {
+        let [t0, t1] = &mut self.critics;
+        run_pair(self.cfg.parallel_critics, [t0, t1], |c| c.step());
     }
 
     /// Actor loss mean_b(α log π(ã|s) − min(Q1, Q2)(s, ã)), ã = tanh(μ + σ·eps_pi), with gradients
     /// into the actor's buffer (critics are held fixed). Returns (loss, mean log π).
     pub(crate) fn actor_grads(&mut self, batch: &Batch, alpha: f32) -> (f32, f32) {
         let (o, a, n) = (self.obs_dim, self.act_dim, batch.size);
-        let inv_n = 1.0 / n as f32;
+        let (inv_n, par) = (1.0 / n as f32, self.cfg.parallel_critics);
         let w = &mut self.work;
         self.actor.net.forward(&batch.obs, &mut w.actor_b);
         w.sample_b.eps.copy_from_slice(&w.eps_pi);
         w.sample_b.compute(w.actor_b.output(), self.bounds);
         concat_rows(&mut w.sa, &batch.obs, &w.sample_b.action, o, a);
-        for (c, cache) in self.critics.iter().zip(w.critic_b.iter_mut()) {
-            c.net.forward(&w.sa, cache);
-        }
-        let (mut loss, mut log_pi_mean) = (0.0f32, 0.0f32);
+        let sa = &w.sa;
         let [c0, c1] = &mut w.critic_b;
+        let [n0, n1] = &self.critics;
+        run_pair(par, [(n0, &mut *c0), (n1, &mut *c1)], |(c, cache)| c.net.forward(sa, cache));
+        let (mut loss, mut log_pi_mean) = (0.0f32, 0.0f32);
         let ((q1s, d0), (q2s, d1)) = (c0.output_and_d_output(), c1.output_and_d_output());
         for i in 0..n {
             let (q1, q2) = (q1s[i], q2s[i]);
@@ -93,10 +115,8 @@ impl Sac {
             d0[i] = if first { -inv_n } else { 0.0 };
             d1[i] = if first { 0.0 } else { -inv_n };
         }
-        for ((c, cache), d_act) in self.critics.iter().zip(w.critic_b.iter_mut()).zip(w.d_act.iter_mut()) {
-            c.net.backward(&w.sa, cache, None, Some((d_act, o)));
-        }
         let [da0, da1] = &mut w.d_act;
+        run_pair(par, [(n0, c0, &mut *da0), (n1, c1, &mut *da1)], |(c, cache, d_act)| c.net.backward(sa, cache, None, Some((d_act, o))));
         for (x, &y) in da0.iter_mut().zip(da1.iter()) {
             *x += y;
         }

@@ -15,6 +15,7 @@ use crate::buffer::Batch;
 use crate::config::{EntropyCoef, SacConfig};
 use crate::error::SacError;
 use crate::mlp::{Mlp, MlpCache, MlpShape};
+use crate::policy::ActBuffers;
 use crate::rng::{stream, Stream};
 use squash::{LogStdBounds, PolicySample};
 
@@ -41,10 +42,10 @@ pub struct UpdateStats {
 #[derive(Debug, Clone)]
 pub(crate) struct Workspace {
     pub actor_b: MlpCache,
-    pub actor_1: MlpCache,
+    /// Single-observation buffers of `act`.
+    pub act_1: ActBuffers,
     pub critic_b: [MlpCache; 2],
     pub sample_b: PolicySample,
-    pub sample_1: PolicySample,
     /// Noise for the next-state actions of the critic target (`batch × act`).
     pub eps_next: Vec<f32>,
     /// Noise for the actor-loss actions (`batch × act`).
@@ -53,8 +54,6 @@ pub(crate) struct Workspace {
     pub sa: Vec<f32>,
     /// Bellman targets y.
     pub y: Vec<f32>,
-    /// Per-critic min-Q helper and value buffer.
-    pub q: [Vec<f32>; 2],
     /// ∂L/∂a from each critic (`batch × act`).
     pub d_act: [Vec<f32>; 2],
     /// ∂L/∂log π per row.
@@ -112,15 +111,13 @@ impl Workspace {
         let zeros = |n: usize| vec![0.0f32; n];
         Workspace {
             actor_b: MlpCache::new(actor, b),
-            actor_1: MlpCache::new(actor, 1),
+            act_1: ActBuffers::new(actor, act_dim),
             critic_b: [MlpCache::new(critic, b), MlpCache::new(critic, b)],
             sample_b: PolicySample::new(b, act_dim),
-            sample_1: PolicySample::new(1, act_dim),
             eps_next: zeros(b * act_dim),
             eps_pi: zeros(b * act_dim),
             sa: zeros(b * (obs_dim + act_dim)),
             y: zeros(b),
-            q: [zeros(b), zeros(b)],
             d_act: [zeros(b * act_dim), zeros(b * act_dim)],
             d_logp: zeros(b),
         }
@@ -187,7 +184,7 @@ impl Sac {
         assert_eq!(obs.len(), self.obs_dim, "observation length");
         assert_eq!(out.len(), self.act_dim, "action length");
         let w = &mut self.work;
-        crate::policy::act_with(&self.actor.net, &mut w.actor_1, &mut w.sample_1, self.bounds, &mut self.act_rng, obs, deterministic, out);
+        w.act_1.act(&self.actor.net, self.bounds, &mut self.act_rng, obs, deterministic, out);
     }
 
     /// One SAC gradient update on `batch`: critics, then (every `policy_delay` updates) actor and α,
@@ -199,11 +196,9 @@ impl Sac {
         let alpha = self.alpha();
         self.critic_target(batch, alpha);
         let (critic_loss, q_mean) = self.critic_grads(batch);
-        for c in &mut self.critics {
-            c.step();
-        }
+        self.critic_steps();
         let mut stats = UpdateStats { critic_loss, q_mean, alpha, actor_updated: false, ..self.last_stats };
-        if self.updates % self.cfg.policy_delay as u64 == 0 {
+        if self.updates.checked_rem(self.cfg.policy_delay as u64) == Some(0) {
             let (actor_loss, log_pi_mean) = self.actor_grads(batch, alpha);
             self.actor.step();
             stats.alpha_loss = self.alpha_step(log_pi_mean);

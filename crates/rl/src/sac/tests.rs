@@ -110,6 +110,18 @@ fn same_seed_is_bit_identical_and_different_seed_differs() {
 }
 
 #[test]
+fn parallel_critics_are_bit_identical_to_sequential() {
+    let (_, batch) = tiny();
+    let run = |parallel_critics: bool| {
+        let cfg = SacConfig { hidden: vec![5, 4], batch: 4, buffer_size: 16, parallel_critics, ..SacConfig::default() };
+        let mut sac = Sac::new(3, 2, &cfg, 2).expect("valid");
+        let stats: Vec<UpdateStats> = (0..10).map(|_| sac.update(&batch).expect("fits")).collect();
+        (stats, sac.critics[1].net.params.clone(), sac.actor.net.params.clone())
+    };
+    assert_eq!(run(true), run(false));
+}
+
+#[test]
 fn update_moves_targets_by_polyak_average() {
     let (mut sac, batch) = tiny();
     let before = sac.targets[0].params.clone();
@@ -147,11 +159,70 @@ fn deterministic_action_is_tanh_of_mean_and_in_range() {
     let (mut sac, _) = tiny();
     let obs = [0.3, -0.2, 0.9];
     let a = sac.act(&obs, true);
-    sac.actor.net.forward(&obs, &mut sac.work.actor_1);
-    let head = sac.work.actor_1.output();
+    let mut cache = MlpCache::new(sac.actor.net.shape(), 1);
+    sac.actor.net.forward(&obs, &mut cache);
+    let head = cache.output();
     assert_eq!(a, vec![head[0].tanh(), head[1].tanh()]);
     for _ in 0..100 {
         assert!(sac.act(&obs, false).iter().all(|x| (-1.0..=1.0).contains(x)));
     }
 }
 
+
+/// Per-phase timing of one update at the benchmark size (run with `--ignored --nocapture`).
+#[test]
+#[ignore]
+fn phase_timing() {
+    use std::time::Instant;
+    let cfg = SacConfig { batch: 256, buffer_size: 256, ..SacConfig::default() };
+    let mut sac = Sac::new(57, 8, &cfg, 0).expect("valid");
+    let mut rng = stream(1, Stream::Sample);
+    let mut b = Batch::new(256, 57, 8);
+    for v in [&mut b.obs, &mut b.action, &mut b.reward, &mut b.next_obs] {
+        v.iter_mut().for_each(|x| *x = rng.gen_range(-1.0..1.0));
+    }
+    let mut t = [0.0f64; 6];
+    for _ in 0..200 {
+        let s = Instant::now();
+        draw_noise(&mut sac);
+        t[0] += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        sac.critic_target(&b, 0.5);
+        t[1] += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        sac.critic_grads(&b);
+        t[2] += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        sac.critic_steps();
+        t[3] += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        sac.actor_grads(&b, 0.5);
+        t[4] += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        sac.actor.step();
+        for (tg, c) in sac.targets.iter_mut().zip(&sac.critics) {
+            tg.polyak_from(&c.net, 0.005);
+        }
+        t[5] += s.elapsed().as_secs_f64();
+    }
+    let (mut tf, mut tb, mut tbx) = (0.0, 0.0, 0.0);
+    let sa = b.obs.iter().chain(&b.action).copied().take(256 * 65).collect::<Vec<f32>>();
+    let c = &mut sac.critics[0];
+    let cache = &mut sac.work.critic_b[0];
+    for _ in 0..200 {
+        let s = Instant::now();
+        c.net.forward(&sa, cache);
+        tf += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        c.net.backward(&sa, cache, Some(&mut c.grads), None);
+        tb += s.elapsed().as_secs_f64();
+        let s = Instant::now();
+        c.net.backward(&sa, cache, None, Some((&mut sac.work.d_act[0], 57)));
+        tbx += s.elapsed().as_secs_f64();
+    }
+    eprintln!("critic fwd {:.3} ms, bwd {:.3} ms, bwd-input-only {:.3} ms", tf / 0.2, tb / 0.2, tbx / 0.2);
+    let names = ["noise", "target", "critic_grads", "critic_adam", "actor_grads", "actor_adam+polyak"];
+    for (n, v) in names.iter().zip(t) {
+        eprintln!("{n:>20}: {:.3} ms", v / 200.0 * 1e3);
+    }
+}

@@ -1,0 +1,19 @@
+//! `skillchain config`: print the resolved default configuration (every reward weight, threshold and
+//! hyperparameter, with the paper's values) as a starting point for a config file.
+use super::common::resolve_config;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `config`.
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    /// Validate this file and print it resolved (defaults filled in) instead of the defaults.
+    #[arg(long)]
+    pub check: Option<PathBuf>,
+}
+
+/// Prints the configuration as TOML.
+pub fn run(args: &ConfigArgs) -> anyhow::Result<()> {
+    print!("{}", resolve_config(args.check.as_deref(), None)?.to_toml());
+    Ok(())
+}

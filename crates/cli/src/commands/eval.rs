@@ -1,0 +1,48 @@
+//! `skillchain eval`: the paper's evaluation protocol plus the full chain.
+use super::common::{default_policies, progress_bar, resolve_config};
+use anyhow::Context;
+use clap::Args;
+use skillchain_pipeline::eval::{evaluate, EvalRequest};
+use skillchain_tasks::TaskKind;
+use std::path::PathBuf;
+
+/// Arguments of `eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Task: door, stack, nut-square or nut-round.
+    pub task: TaskKind,
+    /// Policy or run directory (default: the shipped policies/<task>).
+    #[arg(long)]
+    pub policies: Option<PathBuf>,
+    /// TOML config (default: the one stored with the policies).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Trials (the paper: 4).
+    #[arg(long, default_value_t = 4)]
+    pub trials: usize,
+    /// Episodes per trial (the paper: 500).
+    #[arg(long, default_value_t = 500)]
+    pub episodes: usize,
+    /// Evaluation seed (disjoint from training seeds).
+    #[arg(long, default_value_t = 2024)]
+    pub seed: u64,
+    /// Print the JSON report instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Evaluates and prints the report.
+pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
+    let dir = args.policies.clone().unwrap_or_else(|| default_policies(args.task));
+    let cfg = resolve_config(args.config.as_deref(), Some(&dir))?;
+    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed };
+    let bar = progress_bar((args.trials * args.episodes) as u64, "eval");
+    let report = evaluate(&req, &mut |done| bar.set_position(done as u64)).with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        print!("{}", report.to_table());
+    }
+    Ok(())
+}

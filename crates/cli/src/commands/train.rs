@@ -1,0 +1,68 @@
+//! `skillchain train`: train one stage or every learned stage of a task, in chain order.
+use super::common::{progress_bar, resolve_config};
+use anyhow::{bail, Context};
+use clap::Args;
+use skillchain_pipeline::store::init_run_dir;
+use skillchain_pipeline::train::{train_stage, TrainRequest};
+use skillchain_tasks::TaskKind;
+use std::path::PathBuf;
+
+/// Arguments of `train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Task: door, stack, nut-square or nut-round.
+    pub task: TaskKind,
+    /// Train only this stage (its earlier stages' policies must be in the run directory).
+    #[arg(long)]
+    pub stage: Option<String>,
+    /// TOML config (default: the run directory's stored config when resuming, else the paper's values).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Run directory (default runs/<task>__sac__<seed>__<unix time>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Master seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Episode budget per stage (default: each stage's configured budget, the paper's).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// Continue each stage from its checkpoint in the run directory.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// Trains the requested stages.
+pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
+    let out = args.out.clone().unwrap_or_else(|| {
+        let ts = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+        PathBuf::from("runs").join(format!("{}__sac__{}__{}", args.task, args.seed, ts))
+    });
+    let cfg = resolve_config(args.config.as_deref(), args.resume.then_some(out.as_path()))?;
+    let stages = cfg.chains.of(args.task);
+    let selected: Vec<usize> = match &args.stage {
+        Some(name) => match stages.iter().position(|s| &s.name == name) {
+            Some(i) if stages[i].skill.is_learned() => vec![i],
+            Some(_) => bail!("stage '{name}' of {} is scripted; only learned stages are trained", args.task),
+            None => bail!("no stage '{name}' in {} (stages: {})", args.task, stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")),
+        },
+        None => (0..stages.len()).filter(|&i| stages[i].skill.is_learned()).collect(),
+    };
+    init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
+    tracing::info!(run_dir = %out.display(), "training {}", args.task);
+    for i in selected {
+        let stage = &stages[i];
+        let episodes = args.episodes.or(stage.episodes).unwrap_or(1000);
+        let req = TrainRequest { task: args.task, stage_index: i, cfg: &cfg, run_dir: &out, episodes, seed: args.seed, resume: args.resume };
+        let bar = progress_bar(episodes as u64, &stage.name);
+        let summary = train_stage(&req, &mut |log, stats| {
+            bar.set_position(log.episode + 1);
+            bar.set_message(format!("reward {:.3}  success {:.0}%", stats.mean_return(), 100.0 * stats.success_rate()));
+        })
+        .with_context(|| format!("training stage '{}'", stage.name))?;
+        bar.finish_and_clear();
+        println!("{}", serde_json::to_string(&summary)?);
+    }
+    println!("run directory: {}", out.display());
+    Ok(())
+}

@@ -1,0 +1,186 @@
+//! The run configuration: one TOML file with the environment, SAC, training and the chains of every task.
+//! Unknown keys and invalid values are rejected at load with a message naming the key; the defaults are the
+//! paper's values (see each field's doc and `skillchain config --task T` for the resolved file).
+use serde::{Deserialize, Serialize};
+use skillchain_rl::SacConfig;
+use skillchain_tasks::chains::{default_chain, StageConfig};
+use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+use std::path::Path;
+
+/// Training-loop parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainingConfig {
+    /// Steps per stage episode (paper: 300).
+    pub horizon: usize,
+    /// End a stage episode as soon as its success criterion holds, as a true termination (default true;
+    /// chaining hands over to the next stage at that moment).
+    pub terminate_on_success: bool,
+    /// Energy weight of r_e = w * sum |F_i| (Eq. 9: -0.00003).
+    pub energy_weight: f64,
+    /// Start states kept per stage (default 200).
+    pub start_pool_size: usize,
+    /// Fresh attempts allowed per requested start state before giving up (default 20).
+    pub start_pool_max_attempts_per_state: usize,
+    /// Rebuild the start-state pool every this many episodes; 0 keeps it for the whole run (default 0).
+    pub start_pool_refresh_episodes: usize,
+    /// Write a checkpoint every this many episodes (default 20).
+    pub checkpoint_every_episodes: usize,
+    /// Stop a stage early once the moving success rate over `early_stop_window` episodes reaches this
+    /// (default 0.99; 1.01 disables early stopping).
+    pub early_stop_success: f64,
+    /// Window of the moving success rate and of the plotted moving-average reward (default 50).
+    pub early_stop_window: usize,
+}
+
+impl Default for TrainingConfig {
+    fn default() -> Self {
+        Self {
+            horizon: 300,
+            terminate_on_success: true,
+            energy_weight: -0.00003,
+            start_pool_size: 200,
+            start_pool_max_attempts_per_state: 20,
+            start_pool_refresh_episodes: 0,
+            checkpoint_every_episodes: 20,
+            early_stop_success: 0.99,
+            early_stop_window: 50,
+        }
+    }
+}
+
+/// The chain of every task (paper section 3); each is an ordered list of stages.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ChainsConfig {
+    pub door: Vec<StageConfig>,
+    pub stack: Vec<StageConfig>,
+    pub nut_square: Vec<StageConfig>,
+    pub nut_round: Vec<StageConfig>,
+}
+
+impl Default for ChainsConfig {
+    fn default() -> Self {
+        Self {
+            door: default_chain(TaskKind::Door),
+            stack: default_chain(TaskKind::Stack),
+            nut_square: default_chain(TaskKind::NutSquare),
+            nut_round: default_chain(TaskKind::NutRound),
+        }
+    }
+}
+
+impl ChainsConfig {
+    /// The stages of `task`.
+    pub fn of(&self, task: TaskKind) -> &[StageConfig] {
+        match task {
+            TaskKind::Door => &self.door,
+            TaskKind::Stack => &self.stack,
+            TaskKind::NutSquare => &self.nut_square,
+            TaskKind::NutRound => &self.nut_round,
+        }
+    }
+}
+
+/// Everything a run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub env: EnvConfig,
+    pub sac: SacConfig,
+    pub training: TrainingConfig,
+    pub chains: ChainsConfig,
+}
+
+/// A configuration that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read config '{path}': {source}")]
+    Read { path: String, #[source] source: std::io::Error },
+    #[error("config '{path}': {message}")]
+    Parse { path: String, message: String },
+    #[error("invalid config value '{key}': {reason}")]
+    Invalid { key: String, reason: String },
+}
+
+fn invalid(key: impl Into<String>, reason: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid { key: key.into(), reason: reason.into() }
+}
+
+impl RunConfig {
+    /// Reads and validates a TOML file; missing keys take their defaults.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the file and the offending key.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
+        Self::from_toml(&text).map_err(|e| match e {
+            ConfigError::Parse { message, .. } => ConfigError::Parse { path: path.display().to_string(), message },
+            other => other,
+        })
+    }
+
+    /// Parses and validates TOML text.
+    ///
+    /// # Errors
+    /// [`ConfigError::Parse`] (unknown key, wrong type) or [`ConfigError::Invalid`].
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let cfg: RunConfig = toml::from_str(text).map_err(|e| ConfigError::Parse { path: "<text>".into(), message: e.to_string() })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The resolved configuration as TOML (written into every run directory).
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).expect("config serialises")
+    }
+
+    /// Checks every value.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming the key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.env.validate().map_err(|e| invalid(e.key, e.reason))?;
+        self.sac.validate().map_err(|e| invalid("sac", e.to_string()))?;
+        let t = &self.training;
+        if t.horizon == 0 {
+            return Err(invalid("training.horizon", "must be at least 1"));
+        }
+        if t.start_pool_size == 0 || t.start_pool_max_attempts_per_state == 0 {
+            return Err(invalid("training.start_pool_size", "pool size and attempts must be at least 1"));
+        }
+        if t.checkpoint_every_episodes == 0 || t.early_stop_window == 0 {
+            return Err(invalid("training.checkpoint_every_episodes", "intervals must be at least 1"));
+        }
+        if !t.energy_weight.is_finite() || t.energy_weight > 0.0 {
+            return Err(invalid("training.energy_weight", "must be finite and <= 0 (a cost)"));
+        }
+        for task in TaskKind::ALL {
+            validate_chain(task, self.chains.of(task), &self.env)?;
+        }
+        Ok(())
+    }
+}
+
+fn validate_chain(task: TaskKind, stages: &[StageConfig], env_cfg: &EnvConfig) -> Result<(), ConfigError> {
+    let key = format!("chains.{}", task.name().replace('-', "_"));
+    if stages.is_empty() {
+        return Err(invalid(key, "a chain needs at least one stage"));
+    }
+    let probe = TaskEnv::new(task, env_cfg.clone()).map_err(|e| invalid(&key, e.to_string()))?;
+    let q = probe.quantities();
+    for (i, s) in stages.iter().enumerate() {
+        let stage_key = format!("{key}[{i}] ({})", s.name);
+        if s.name.is_empty() || !s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-') {
+            return Err(invalid(stage_key, "stage names are non-empty [a-z0-9-]"));
+        }
+        if stages[..i].iter().any(|o| o.name == s.name) {
+            return Err(invalid(stage_key, "duplicate stage name"));
+        }
+        if s.skill.is_learned() && skillchain_tasks::skills::evaluate(&s.skill, &q).is_none() {
+            return Err(invalid(stage_key, format!("skill does not apply to the {task} scene")));
+        }
+        s.skill.validate().map_err(|reason| invalid(&stage_key, reason))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,154 @@
+//! Evaluation the paper's way (Tables 4-12): trials x episodes, each stage starting from the state the
+//! previous stages produced (deterministic policies + scripted actions), plus the full chain from fresh
+//! randomised resets, which the paper does not report.
+//!
+//! One chain run per episode yields both: stage k's rate in a trial is its successes over the episodes that
+//! reached it (so its start states are exactly those produced by successful earlier stages, as in the
+//! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
+use crate::config::RunConfig;
+use crate::rollout::run_chain;
+use crate::store::{load_policies, StoreError};
+use serde::Serialize;
+use skillchain_sim::SimError;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::Path;
+
+/// What to evaluate.
+#[derive(Debug, Clone)]
+pub struct EvalRequest<'a> {
+    pub task: TaskKind,
+    pub cfg: &'a RunConfig,
+    pub policies_dir: &'a Path,
+    pub trials: usize,
+    pub episodes: usize,
+    pub seed: u64,
+}
+
+/// Success rates of one stage (or the chain) per trial, in [0, 1].
+#[derive(Debug, Clone, Serialize)]
+pub struct Rates {
+    pub trials: Vec<f64>,
+    pub mean: f64,
+}
+
+/// One stage's evaluation.
+#[derive(Debug, Clone, Serialize)]
+pub struct StageRates {
+    pub name: String,
+    pub kind: &'static str,
+    pub trials: Vec<f64>,
+    pub mean: f64,
+    /// Episodes per trial that reached this stage (its sample size).
+    pub attempts: Vec<u64>,
+}
+
+/// The full report (`eval --json` prints it).
+#[derive(Debug, Clone, Serialize)]
+pub struct EvalReport {
+    pub task: String,
+    pub episodes_per_trial: usize,
+    pub seed: u64,
+    pub stages: Vec<StageRates>,
+    pub chain: Rates,
+    /// Episodes cut short by a physics blow-up (counted as failures).
+    pub unstable_episodes: u64,
+}
+
+/// Evaluation failures.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// Seed of episode `episode` of trial `trial`: a SplitMix64 hash, disjoint from the training streams.
+pub fn eval_seed(master: u64, trial: usize, episode: usize) -> u64 {
+    let mut z = master ^ 0xE7A1_5EED_0000_0000 ^ ((trial as u64) << 32) ^ episode as u64;
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
+}
+
+/// Runs the evaluation; `progress` is called after every episode with the number done so far.
+///
+/// # Errors
+/// Missing or corrupt policies, simulation failures.
+pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Result<EvalReport, EvalError> {
+    let stages = req.cfg.chains.of(req.task);
+    let n = stages.len();
+    let mut policies = load_policies(req.policies_dir, req.task, stages, n, req.seed)?;
+    let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
+    let mut attempts = vec![vec![0u64; req.trials]; n];
+    let mut successes = vec![vec![0u64; req.trials]; n];
+    let mut chain = vec![0u64; req.trials];
+    let mut unstable = 0;
+    for trial in 0..req.trials {
+        for e in 0..req.episodes {
+            env.reset(eval_seed(req.seed, trial, e));
+            let outcomes = run_chain(&mut env, stages, &mut policies, n, req.cfg.training.horizon, &mut |_, _, _| {})?;
+            for (k, o) in outcomes.iter().enumerate() {
+                attempts[k][trial] += 1;
+                successes[k][trial] += u64::from(o.success);
+                unstable += u64::from(o.unstable);
+            }
+            chain[trial] += u64::from(outcomes.len() == n && outcomes.iter().all(|o| o.success));
+            progress(trial * req.episodes + e + 1);
+        }
+    }
+    let rate = |s: u64, a: u64| if a == 0 { 0.0 } else { s as f64 / a as f64 };
+    let stage_rates = stages
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let trials: Vec<f64> = (0..req.trials).map(|t| rate(successes[k][t], attempts[k][t])).collect();
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), mean: mean(&trials), trials, attempts: attempts[k].clone() }
+        })
+        .collect();
+    let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
+    Ok(EvalReport {
+        task: req.task.name().into(),
+        episodes_per_trial: req.episodes,
+        seed: req.seed,
+        stages: stage_rates,
+        chain: Rates { mean: mean(&chain_trials), trials: chain_trials },
+        unstable_episodes: unstable,
+    })
+}
+
+/// "learned" or "scripted".
+pub fn kind_name(learned: bool) -> &'static str {
+    if learned { "learned" } else { "scripted" }
+}
+
+impl EvalReport {
+    /// A table like the paper's: one row per stage and one for the chain; columns per trial and average.
+    pub fn to_table(&self) -> String {
+        let trials = self.chain.trials.len();
+        let mut out = format!("{} — {} trials x {} episodes (seed {})\n", self.task, trials, self.episodes_per_trial, self.seed);
+        out.push_str(&format!("{:<14}{:<10}", "stage", "kind"));
+        for t in 0..trials {
+            out.push_str(&format!("{:>10}", format!("Trial {}", t + 1)));
+        }
+        out.push_str(&format!("{:>10}\n", "Average"));
+        let row = |name: &str, kind: &str, trials: &[f64], mean: f64| {
+            let mut line = format!("{name:<14}{kind:<10}");
+            for v in trials {
+                line.push_str(&format!("{:>9.2}%", 100.0 * v));
+            }
+            line.push_str(&format!("{:>9.2}%\n", 100.0 * mean));
+            line
+        };
+        for s in &self.stages {
+            out.push_str(&row(&s.name, s.kind, &s.trials, s.mean));
+        }
+        out.push_str(&row("full chain", "", &self.chain.trials, self.chain.mean));
+        out
+    }
+}

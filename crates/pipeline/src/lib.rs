@@ -1,0 +1,13 @@
+//! Pipeline: chains of stages, start states (paper Remark 1), training of each learned stage with SAC,
+//! evaluation (per stage, as the paper's Tables 4-12, and the full chain), run directories and plots.
+pub mod config;
+pub mod curves;
+pub mod eval;
+pub mod plot;
+pub mod rollout;
+pub mod stage_env;
+pub mod start_states;
+pub mod store;
+pub mod train;
+
+pub use config::RunConfig;

@@ -1,0 +1,164 @@
+//! Running stages: a learned policy acting deterministically, or the scripted grasp and put; and whole
+//! chains stage after stage, each starting from the state the previous one ended in.
+use skillchain_rl::Policy;
+use skillchain_sim::SimError;
+use skillchain_tasks::chains::{GripperMode, StageConfig};
+use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::skills::{evaluate, put_success, GraspSkill, PutSkill, Skill};
+use skillchain_tasks::TaskEnv;
+
+/// How one stage ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StageOutcome {
+    pub success: bool,
+    /// Control steps used.
+    pub steps: usize,
+    /// The physics diverged (counted; the stage failed).
+    pub unstable: bool,
+}
+
+/// Called after every control step with the stage index and the step within the stage (for rendering).
+pub type StepHook<'a> = &'a mut dyn FnMut(&TaskEnv, usize, usize);
+
+/// Applies a learned stage's gripper mode to the policy's 8th output.
+pub fn gripper_channel(mode: GripperMode, policy_value: f64) -> f64 {
+    match mode {
+        GripperMode::Policy => policy_value,
+        GripperMode::Open => -1.0,
+        GripperMode::Closed => 1.0,
+    }
+}
+
+fn step_or_unstable(env: &mut TaskEnv, action: &[f64]) -> Result<bool, SimError> {
+    match env.step(action) {
+        Ok(()) => Ok(true),
+        Err(SimError::Unstable { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
+/// Runs a learned stage for at most `horizon` steps, stopping at success when `stop_on_success`.
+///
+/// # Errors
+/// Simulation errors other than instability (which is reported in the outcome).
+pub fn run_learned(
+    env: &mut TaskEnv,
+    stage: &StageConfig,
+    policy: &mut Policy,
+    horizon: usize,
+    stop_on_success: bool,
+    hook: &mut dyn FnMut(&TaskEnv, usize),
+) -> Result<StageOutcome, SimError> {
+    let mut obs = Vec::with_capacity(env.task().obs_dim());
+    let mut act = vec![0.0f32; 8];
+    let mut success = false;
+    for t in 0..horizon {
+        let q = env.quantities();
+        env.observe_into(&q, &mut obs);
+        policy.act_into(&obs, true, &mut act);
+        let mut a: Vec<f64> = act.iter().map(|&v| v as f64).collect();
+        a[7] = gripper_channel(stage.gripper, a[7]);
+        if !step_or_unstable(env, &a)? {
+            return Ok(StageOutcome { success: false, steps: t + 1, unstable: true });
+        }
+        hook(env, t);
+        success = evaluate(&stage.skill, &env.quantities()).is_some_and(|(_, s)| s);
+        if success && stop_on_success {
+            return Ok(StageOutcome { success, steps: t + 1, unstable: false });
+        }
+    }
+    Ok(StageOutcome { success, steps: horizon, unstable: false })
+}
+
+/// Holds the arm (zero torque on top of compensation) with a fixed gripper command for `steps`.
+fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usize, t0: usize, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let mut a = [0.0; 8];
+    a[7] = gripper;
+    if let Some((j, v)) = joint {
+        a[j] = v;
+    }
+    for t in 0..steps {
+        if !step_or_unstable(env, &a)? {
+            return Ok(Some(t0 + t + 1));
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
+/// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
+///
+/// # Errors
+/// Simulation errors other than instability.
+pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    if let Some(steps) = hold(env, 1.0, None, s.close_steps, 0, hook)? {
+        return Ok(StageOutcome { success: false, steps, unstable: true });
+    }
+    Ok(StageOutcome { success: env.quantities().grasping, steps: s.close_steps, unstable: false })
+}
+
+/// Scripted put: open, back away with one joint, then check the placed state.
+///
+/// # Errors
+/// Simulation errors other than instability.
+pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let total = s.open_steps + s.retreat_steps;
+    let retreat = Some((s.retreat_joint - 1, s.retreat_action));
+    for (gripper, joint, steps, t0) in [(-1.0, None, s.open_steps, 0), (-1.0, retreat, s.retreat_steps, s.open_steps)] {
+        if let Some(steps) = hold(env, gripper, joint, steps, t0, hook)? {
+            return Ok(StageOutcome { success: false, steps, unstable: true });
+        }
+    }
+    let (table_z, halves) = match env.objects() {
+        ObjectHandles::Stack(h) => (env.config().stack.table_z, (h.half_a, h.half_b)),
+        _ => (env.config().nut.table_z, (0.0, 0.0)),
+    };
+    let success = put_success(s, &env.quantities(), table_z, halves);
+    Ok(StageOutcome { success, steps: total, unstable: false })
+}
+
+/// The trained policies of a chain's learned stages, in chain order (`None` for scripted stages).
+pub type ChainPolicies = Vec<Option<Policy>>;
+
+/// Runs one stage of any kind.
+///
+/// # Errors
+/// Simulation errors; a learned stage without a policy is a programming error reported as `MissingName`.
+pub fn run_stage(
+    env: &mut TaskEnv,
+    stage: &StageConfig,
+    policy: Option<&mut Policy>,
+    horizon: usize,
+    hook: &mut dyn FnMut(&TaskEnv, usize),
+) -> Result<StageOutcome, SimError> {
+    match (&stage.skill, policy) {
+        (Skill::Grasp(g), _) => run_grasp(env, g, hook),
+        (Skill::Put(p), _) => run_put(env, p, hook),
+        (_, Some(policy)) => run_learned(env, stage, policy, horizon, true, hook),
+        (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
+    }
+}
+
+/// Runs `stages[..end]` in order from the env's current state, stopping at the first failure. Returns the
+/// outcome of every stage that ran.
+///
+/// # Errors
+/// Simulation errors.
+pub fn run_chain(
+    env: &mut TaskEnv,
+    stages: &[StageConfig],
+    policies: &mut ChainPolicies,
+    end: usize,
+    horizon: usize,
+    hook: StepHook<'_>,
+) -> Result<Vec<StageOutcome>, SimError> {
+    let mut outcomes = Vec::with_capacity(end);
+    for (k, stage) in stages[..end].iter().enumerate() {
+        let out = run_stage(env, stage, policies[k].as_mut(), horizon, &mut |e, t| hook(e, k, t))?;
+        outcomes.push(out);
+        if !out.success {
+            break;
+        }
+    }
+    Ok(outcomes)
+}

@@ -1,0 +1,125 @@
+//! A learned stage as an RL environment: start states from the pool (or fresh resets for the first stage),
+//! the stage's task-specific reward plus the energy term, success as a true termination, the horizon and
+//! physics blow-ups as truncations.
+use crate::rollout::gripper_channel;
+use crate::start_states::StartPool;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use skillchain_rl::{Env, StepResult};
+use skillchain_sim::SimError;
+use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::skills::{energy_reward, evaluate};
+use skillchain_tasks::TaskEnv;
+
+/// Per-episode facts the training loop logs.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EpisodeFacts {
+    /// The success criterion held at the end of the episode.
+    pub success: bool,
+    /// The episode was cut by a physics blow-up.
+    pub unstable: bool,
+}
+
+/// One learned stage wrapped as an [`Env`].
+pub struct StageEnv {
+    env: TaskEnv,
+    stage: StageConfig,
+    pool: StartPool,
+    horizon: usize,
+    terminate_on_success: bool,
+    energy_weight: f64,
+    t: usize,
+    obs: Vec<f32>,
+    action: Vec<f64>,
+    current: EpisodeFacts,
+    /// Facts of the most recently finished episode.
+    pub last_episode: EpisodeFacts,
+    /// Episodes cut by physics blow-ups so far.
+    pub unstable_episodes: u64,
+}
+
+impl StageEnv {
+    /// Wraps `env` for `stage`. An empty pool means fresh randomised resets.
+    pub fn new(env: TaskEnv, stage: StageConfig, pool: StartPool, horizon: usize, terminate_on_success: bool, energy_weight: f64) -> Self {
+        let obs = Vec::with_capacity(env.task().obs_dim());
+        Self {
+            env, stage, pool, horizon, terminate_on_success, energy_weight, t: 0, obs, action: vec![0.0; 8],
+            current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
+        }
+    }
+
+    /// Replaces the start-state pool (refresh).
+    pub fn set_pool(&mut self, pool: StartPool) {
+        self.pool = pool;
+    }
+
+    /// The wrapped task environment.
+    pub fn task_env(&self) -> &TaskEnv {
+        &self.env
+    }
+
+    /// Mutable access to the wrapped environment (to build pools with it between episodes).
+    pub fn task_env_mut(&mut self) -> &mut TaskEnv {
+        &mut self.env
+    }
+
+    fn end_episode(&mut self) {
+        self.last_episode = self.current;
+    }
+}
+
+impl Env for StageEnv {
+    type Error = SimError;
+
+    fn obs_dim(&self) -> usize {
+        self.env.task().obs_dim()
+    }
+
+    fn action_dim(&self) -> usize {
+        self.action.len()
+    }
+
+    fn reset(&mut self, seed: u64) -> Result<Vec<f32>, SimError> {
+        if self.pool.states.is_empty() {
+            self.env.reset(seed);
+        } else {
+            let i = ChaCha8Rng::seed_from_u64(seed).gen_range(0..self.pool.states.len());
+            self.env.restore(&self.pool.states[i])?;
+        }
+        self.t = 0;
+        self.current = EpisodeFacts::default();
+        let q = self.env.quantities();
+        self.env.observe_into(&q, &mut self.obs);
+        Ok(self.obs.clone())
+    }
+
+    fn step(&mut self, action: &[f32]) -> Result<StepResult, SimError> {
+        for (dst, &a) in self.action.iter_mut().zip(action) {
+            *dst = a as f64;
+        }
+        self.action[7] = gripper_channel(self.stage.gripper, self.action[7]);
+        self.t += 1;
+        match self.env.step(&self.action) {
+            Ok(()) => {}
+            Err(SimError::Unstable { time, reason }) => {
+                tracing::warn!(stage = %self.stage.name, time, %reason, "physics blow-up: episode truncated");
+                self.unstable_episodes += 1;
+                self.current = EpisodeFacts { success: false, unstable: true };
+                self.end_episode();
+                return Ok(StepResult { obs: self.obs.clone(), reward: 0.0, terminated: false, truncated: true });
+            }
+            Err(e) => return Err(e),
+        }
+        let q = self.env.quantities();
+        let (task_reward, success) = evaluate(&self.stage.skill, &q).expect("skill validated against the scene");
+        let reward = task_reward + energy_reward(self.energy_weight, &q);
+        self.env.observe_into(&q, &mut self.obs);
+        self.current.success = success;
+        let terminated = success && self.terminate_on_success;
+        let truncated = !terminated && self.t >= self.horizon;
+        if terminated || truncated {
+            self.end_episode();
+        }
+        Ok(StepResult { obs: self.obs.clone(), reward: reward as f32, terminated, truncated })
+    }
+}

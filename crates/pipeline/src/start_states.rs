@@ -1,0 +1,61 @@
+//! Start states of a stage (paper Remark 1): states produced by running the previous stages — trained
+//! policies acting deterministically and the scripted actions — from fresh randomised resets, kept where
+//! every previous stage met its success criterion.
+use crate::rollout::{run_chain, ChainPolicies};
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use skillchain_sim::{SimError, SimState};
+use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::TaskEnv;
+
+/// A pool of snapshots to start a stage from.
+#[derive(Debug, Clone, Default)]
+pub struct StartPool {
+    pub states: Vec<SimState>,
+    /// Fresh resets tried to fill the pool.
+    pub attempts: usize,
+}
+
+/// Why a pool could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum PoolError {
+    #[error("previous stages succeeded only {got} times in {attempts} attempts (wanted {wanted}); train them further")]
+    TooFewSuccesses { got: usize, wanted: usize, attempts: usize },
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// Builds a pool of `size` start states for stage `stage_index` by running the stages before it.
+/// Stage 0 needs no pool (it starts from fresh resets); this returns an empty pool for it.
+///
+/// # Errors
+/// [`PoolError::TooFewSuccesses`] when fewer than `size` successes arrive within `size * max_attempts`.
+pub fn build_pool(
+    env: &mut TaskEnv,
+    stages: &[StageConfig],
+    policies: &mut ChainPolicies,
+    stage_index: usize,
+    size: usize,
+    max_attempts_per_state: usize,
+    horizon: usize,
+    seed: u64,
+) -> Result<StartPool, PoolError> {
+    let mut pool = StartPool::default();
+    if stage_index == 0 {
+        return Ok(pool);
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let limit = size * max_attempts_per_state;
+    while pool.states.len() < size {
+        if pool.attempts >= limit {
+            return Err(PoolError::TooFewSuccesses { got: pool.states.len(), wanted: size, attempts: pool.attempts });
+        }
+        pool.attempts += 1;
+        env.reset(rng.next_u64());
+        let outcomes = run_chain(env, stages, policies, stage_index, horizon, &mut |_, _, _| {})?;
+        if outcomes.len() == stage_index && outcomes.iter().all(|o| o.success) {
+            pool.states.push(env.snapshot());
+        }
+    }
+    Ok(pool)
+}

@@ -1,0 +1,159 @@
+//! Training one learned stage with SAC from its start-state pool: per-episode CSV, moving-average plot,
+//! periodic atomic checkpoints (a kill loses at most one interval), resume, early stop at the success bar,
+//! and the exported policy.
+use crate::config::RunConfig;
+use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
+use crate::plot::plot_stage_curves;
+use crate::stage_env::StageEnv;
+use crate::start_states::{build_pool, PoolError};
+use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
+use serde::{Deserialize, Serialize};
+use skillchain_rl::{CheckpointError, SacError, TrainError, Trainer};
+use skillchain_sim::SimError;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::Path;
+use std::time::Instant;
+
+/// What to train.
+#[derive(Debug, Clone)]
+pub struct TrainRequest<'a> {
+    pub task: TaskKind,
+    pub stage_index: usize,
+    pub cfg: &'a RunConfig,
+    /// Run directory: earlier stages' policies are read from it, this stage's outputs go into it.
+    pub run_dir: &'a Path,
+    /// Episode budget of this stage.
+    pub episodes: usize,
+    /// Master seed of the run.
+    pub seed: u64,
+    /// Continue from the stage's checkpoint if there is one.
+    pub resume: bool,
+}
+
+/// Outcome of a stage's training, also written as `summary.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StageSummary {
+    pub task: String,
+    pub stage: String,
+    pub episodes: u64,
+    pub env_steps: u64,
+    pub updates: u64,
+    pub wall_s: f64,
+    /// Env steps when the moving success rate first reached the early-stop bar.
+    pub steps_to_success_bar: Option<u64>,
+    /// Moving success rate at the end of training.
+    pub final_success_rate: f64,
+    pub start_pool_size: usize,
+    pub start_pool_attempts: usize,
+    pub unstable_episodes: u64,
+}
+
+/// Training failures.
+#[derive(Debug, thiserror::Error)]
+pub enum TrainStageError {
+    #[error("stage {0} of this chain is scripted (grasp/put); there is nothing to train")]
+    Scripted(String),
+    #[error("no stage {index} in the {task} chain")]
+    NoSuchStage { task: String, index: usize },
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error(transparent)]
+    Pool(#[from] PoolError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Sac(#[from] SacError),
+    #[error(transparent)]
+    Train(#[from] TrainError<SimError>),
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+}
+
+/// Derives the stage's own seed from the master seed (distinct streams per stage).
+pub fn stage_seed(master: u64, stage_index: usize) -> u64 {
+    master.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(stage_index as u64 + 1)
+}
+
+fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize, usize), TrainStageError> {
+    let stages = req.cfg.chains.of(req.task);
+    let stage = &stages[req.stage_index];
+    let t = &req.cfg.training;
+    let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
+    let mut policies = load_policies(req.run_dir, req.task, stages, req.stage_index, seed)?;
+    let pool = build_pool(&mut env, stages, &mut policies, req.stage_index, t.start_pool_size, t.start_pool_max_attempts_per_state, t.horizon, seed)?;
+    let (size, attempts) = (pool.states.len(), pool.attempts);
+    tracing::info!(stage = %stage.name, pool = size, attempts, "start-state pool ready");
+    let senv = StageEnv::new(env, stage.clone(), pool, t.horizon, t.terminate_on_success, t.energy_weight);
+    Ok((senv, size, attempts))
+}
+
+/// Trains one learned stage. `progress` sees every finished episode with the moving averages.
+///
+/// # Errors
+/// Missing earlier policies, an unfillable start pool, simulation/SAC/checkpoint failures.
+pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog, &MovingStats)) -> Result<StageSummary, TrainStageError> {
+    let stages = req.cfg.chains.of(req.task);
+    let stage = stages.get(req.stage_index).ok_or_else(|| TrainStageError::NoSuchStage { task: req.task.name().into(), index: req.stage_index })?;
+    if !stage.skill.is_learned() {
+        return Err(TrainStageError::Scripted(stage.name.clone()));
+    }
+    let seed = stage_seed(req.seed, req.stage_index);
+    let dir = stage_dir(req.run_dir, &stage.name);
+    let ckpt = dir.join("checkpoint");
+    let csv = dir.join("train.csv");
+    let (mut senv, pool_size, pool_attempts) = build_stage_env(req, seed)?;
+    let t = &req.cfg.training;
+    let (mut trainer, mut rows) = if req.resume && ckpt.join(skillchain_rl::CHECKPOINT_FILE).exists() {
+        let trainer = Trainer::resume(&ckpt, &senv)?;
+        let mut rows = read_csv(&csv).unwrap_or_default();
+        rows.truncate(trainer.episodes() as usize);
+        tracing::info!(stage = %stage.name, episodes = trainer.episodes(), "resumed from checkpoint");
+        (trainer, rows)
+    } else {
+        (Trainer::new(req.task.obs_dim(), 8, &req.cfg.sac, seed)?, Vec::new())
+    };
+    let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
+    let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
+    let clock = Instant::now();
+    let mut steps_to_bar = rows.iter().find(|r| r.success_rate >= t.early_stop_success).map(|r| r.env_steps);
+    while (trainer.episodes() as usize) < req.episodes && steps_to_bar.is_none() {
+        let Some(summary) = trainer.step(&mut senv)? else { continue };
+        let facts = senv.last_episode;
+        stats.push(summary.episode_return, facts.success);
+        let log = EpisodeLog::new(&summary, facts, &stats, wall_before + clock.elapsed().as_secs_f64());
+        progress(&log, &stats);
+        rows.push(log);
+        if steps_to_bar.is_none() && stats.full() && stats.success_rate() >= t.early_stop_success {
+            steps_to_bar = Some(summary.env_steps);
+        }
+        if trainer.episodes() as usize % t.checkpoint_every_episodes == 0 {
+            save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+        }
+    }
+    save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+    trainer.agent().export_policy(&dir.join(POLICY_FILE))?;
+    let summary = StageSummary {
+        task: req.task.name().into(),
+        stage: stage.name.clone(),
+        episodes: trainer.episodes(),
+        env_steps: trainer.env_steps(),
+        updates: trainer.updates(),
+        wall_s: wall_before + clock.elapsed().as_secs_f64(),
+        steps_to_success_bar: steps_to_bar,
+        final_success_rate: stats.success_rate(),
+        start_pool_size: pool_size,
+        start_pool_attempts: pool_attempts,
+        unstable_episodes: senv.unstable_episodes,
+    };
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    Ok(summary)
+}
+
+fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
+    trainer.save_checkpoint(ckpt, true)?;
+    write_csv(csv, rows)?;
+    if let Err(e) = plot_stage_curves(&dir.join("reward.png"), stage, rows) {
+        tracing::warn!(%e, "could not draw the learning curve");
+    }
+    Ok(())
+}

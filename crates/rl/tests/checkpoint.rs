@@ -1,0 +1,156 @@
+//! Checkpoint round trips: resume equals uninterrupted training bit for bit; damaged files give
+//! named errors; policy export reproduces the actor.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use safetensors::tensor::TensorView;
+use safetensors::SafeTensors;
+use skillchain_rl::toy::PointMass;
+use skillchain_rl::{CheckpointError, Policy, SacConfig, Trainer, CHECKPOINT_FILE};
+
+const HORIZON: usize = 50;
+const MAX_STEP: f32 = 0.1;
+
+fn config() -> SacConfig {
+    SacConfig { hidden: vec![16, 16], batch: 32, buffer_size: 5000, learning_starts: 200, ..SacConfig::default() }
+}
+
+fn env() -> PointMass {
+    PointMass::new(MAX_STEP, HORIZON)
+}
+
+/// Every parameter of the agent as bits.
+fn weights(t: &Trainer) -> Vec<u32> {
+    let a = t.agent();
+    let mut all = a.actor_params().to_vec();
+    for i in 0..2 {
+        let (c, tg) = a.critic_params(i);
+        all.extend_from_slice(c);
+        all.extend_from_slice(tg);
+    }
+    all.push(a.alpha());
+    all.into_iter().map(f32::to_bits).collect()
+}
+
+#[test]
+fn resume_continues_exactly_like_uninterrupted_training() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut e = env();
+    let mut a = Trainer::new(4, 2, &config(), 21).expect("valid");
+    a.run_episodes(&mut e, 8).expect("toy env");
+    assert!(a.updates() > 0, "updates must have started before the checkpoint");
+    a.save_checkpoint(dir.path(), true).expect("save");
+    assert!(dir.path().join("checkpoint.json").exists());
+    let mut b = Trainer::resume(dir.path(), &env()).expect("load");
+    assert_eq!(weights(&a), weights(&b));
+    assert_eq!(a.rng_states(), b.rng_states());
+    assert_eq!((a.env_steps(), a.updates(), a.episodes()), (b.env_steps(), b.updates(), b.episodes()));
+    let sa = a.run_episodes(&mut e, 4).expect("toy env");
+    let sb = b.run_episodes(&mut env(), 4).expect("toy env");
+    assert_eq!(sa, sb, "episode summaries after resume");
+    assert_eq!(weights(&a), weights(&b));
+    assert_eq!(a.rng_states(), b.rng_states());
+}
+
+#[test]
+fn checkpoint_without_buffer_restores_weights() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut a = Trainer::new(4, 2, &config(), 3).expect("valid");
+    a.run_episodes(&mut env(), 6).expect("toy env");
+    a.save_checkpoint(dir.path(), false).expect("save");
+    let b = Trainer::load_checkpoint(dir.path()).expect("load");
+    assert_eq!(weights(&a), weights(&b));
+    assert_eq!(b.buffer().len(), 0);
+}
+
+#[test]
+fn mid_episode_checkpoint_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut a = Trainer::new(4, 2, &config(), 3).expect("valid");
+    a.step(&mut env()).expect("toy env");
+    assert!(matches!(a.save_checkpoint(dir.path(), true), Err(CheckpointError::MidEpisode)));
+}
+
+/// A saved checkpoint directory and its file bytes.
+fn saved() -> (tempfile::TempDir, Vec<u8>) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut a = Trainer::new(4, 2, &config(), 5).expect("valid");
+    a.run_episodes(&mut env(), 5).expect("toy env");
+    a.save_checkpoint(dir.path(), true).expect("save");
+    let bytes = std::fs::read(dir.path().join(CHECKPOINT_FILE)).expect("read");
+    (dir, bytes)
+}
+
+/// Rewrites a safetensors file, letting `edit` drop or replace tensors.
+fn rewrite(path: &Path, bytes: &[u8], edit: impl Fn(&str, &[usize], &[u8]) -> Option<(Vec<usize>, Vec<u8>)>) {
+    let st = SafeTensors::deserialize(bytes).expect("valid file");
+    let (_, meta) = SafeTensors::read_metadata(bytes).expect("valid header");
+    let owned: Vec<(String, Vec<usize>, Vec<u8>)> =
+        st.tensors().into_iter().filter_map(|(n, v)| edit(&n, v.shape(), v.data()).map(|(s, d)| (n, s, d))).collect();
+    let views: Vec<(String, TensorView<'_>)> = owned.iter().map(|(n, s, d)| (n.clone(), TensorView::new(v_dtype(n), s.clone(), d).expect("view"))).collect();
+    let meta: Option<HashMap<String, String>> = meta.metadata().clone();
+    std::fs::write(path, safetensors::serialize(views, &meta).expect("serialise")).expect("write");
+}
+
+fn v_dtype(name: &str) -> safetensors::Dtype {
+    if name.starts_with("rng.") { safetensors::Dtype::U8 } else { safetensors::Dtype::F32 }
+}
+
+#[test]
+fn truncated_or_garbage_checkpoint_is_corrupt() {
+    let (dir, bytes) = saved();
+    let path = dir.path().join(CHECKPOINT_FILE);
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).expect("write");
+    match Trainer::load_checkpoint(dir.path()) {
+        Err(CheckpointError::Corrupt { path: p, .. }) => assert_eq!(p, path),
+        other => panic!("expected Corrupt, got {other:?}"),
+    }
+    std::fs::write(&path, b"not a checkpoint").expect("write");
+    assert!(matches!(Trainer::load_checkpoint(dir.path()), Err(CheckpointError::Corrupt { .. })));
+    let missing = tempfile::tempdir().expect("tempdir");
+    assert!(matches!(Trainer::load_checkpoint(missing.path()), Err(CheckpointError::Io { .. })));
+}
+
+#[test]
+fn wrong_shape_and_missing_tensor_are_named() {
+    let (dir, bytes) = saved();
+    let path = dir.path().join(CHECKPOINT_FILE);
+    rewrite(&path, &bytes, |n, s, d| if n == "critic1.layer0.bias" { Some((vec![4, 4], d[..64].to_vec())) } else { Some((s.to_vec(), d.to_vec())) });
+    match Trainer::load_checkpoint(dir.path()) {
+        Err(CheckpointError::ShapeMismatch { name, expected, got }) => {
+            assert_eq!((name.as_str(), expected, got), ("critic1.layer0.bias", vec![16], vec![4, 4]));
+        }
+        other => panic!("expected ShapeMismatch, got {other:?}"),
+    }
+    rewrite(&path, &bytes, |n, s, d| (n != "target0.layer1.weight").then(|| (s.to_vec(), d.to_vec())));
+    match Trainer::load_checkpoint(dir.path()) {
+        Err(CheckpointError::MissingTensor { name }) => assert_eq!(name, "target0.layer1.weight"),
+        other => panic!("expected MissingTensor, got {other:?}"),
+    }
+}
+
+#[test]
+fn exported_policy_reproduces_the_actor_and_rejects_damage() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut t = Trainer::new(4, 2, &config(), 9).expect("valid");
+    t.run_episodes(&mut env(), 6).expect("toy env");
+    let path = dir.path().join("policy.safetensors");
+    t.agent().export_policy(&path).expect("export");
+    let mut policy = Policy::load(&path, 0).expect("load");
+    assert_eq!((policy.meta().obs_dim, policy.meta().act_dim, policy.meta().hidden.clone()), (4, 2, vec![16, 16]));
+    for k in 0..10 {
+        let obs = [k as f32 * 0.1, -0.3, 0.5, k as f32 * -0.05];
+        assert_eq!(policy.act(&obs, true), t.agent_mut().act(&obs, true));
+        assert!(policy.act(&obs, false).iter().all(|a| (-1.0..=1.0).contains(a)));
+    }
+    let bytes = std::fs::read(&path).expect("read");
+    assert!(bytes.len() < 8 * 1024, "policy file should be small, is {} bytes", bytes.len());
+    std::fs::write(&path, &bytes[..bytes.len() - 10]).expect("write");
+    assert!(matches!(Policy::load(&path, 0), Err(CheckpointError::Corrupt { .. })));
+    rewrite(&path, &bytes, |n, s, d| if n == "actor.layer2.weight" { Some((vec![16, 2], d[..128].to_vec())) } else { Some((s.to_vec(), d.to_vec())) });
+    match Policy::load(&path, 0) {
+        Err(CheckpointError::ShapeMismatch { name, expected, .. }) => assert_eq!((name.as_str(), expected), ("actor.layer2.weight", vec![16, 4])),
+        other => panic!("expected ShapeMismatch, got {other:?}"),
+    }
+}
