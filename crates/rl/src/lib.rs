@@ -1,5 +1,17 @@
 //! Learning layer: Soft Actor-Critic (Haarnoja et al. 2018), replay buffer, checkpoints.
 //! It sees environments only through the [`Env`] trait and knows nothing of MuJoCo.
+//!
+//! - [`Sac`]: the agent (tanh-squashed Gaussian actor, twin critics with Polyak targets, automatic or
+//!   fixed temperature, Adam), built from a validated [`SacConfig`]; `act`, `act_into`, `update`.
+//! - [`ReplayBuffer`] / [`Batch`]: preallocated ring buffer and reusable minibatch.
+//! - [`Trainer`]: step-wise off-policy loop over any [`Env`], with exact checkpoint/resume
+//!   ([`Trainer::save_checkpoint`], [`Trainer::load_checkpoint`], [`Trainer::resume`]).
+//! - [`Policy`]: inference-only actor loaded from [`Sac::export_policy`] files.
+//! - [`bench_sac`]: update throughput against the GEMM roofline.
+//!
+//! Networks are hand-written MLPs over faer's single-threaded f32 GEMM ([`linalg`], [`mlp`]); an
+//! update allocates nothing. All randomness comes from ChaCha8 streams of one master seed ([`rng`]),
+//! so equal seeds give bit-identical runs on the same machine and build.
 #![warn(missing_docs)]
 pub mod adam;
 pub mod bench;

@@ -73,43 +73,72 @@ impl MlpShape {
     }
 }
 
-/// Preallocated activations and gradient buffers for one batch size.
+/// Preallocated activations and gradient buffers for up to `capacity` rows; the passes use the first
+/// `rows` rows (equal to the capacity unless changed with [`MlpCache::set_rows`]).
 #[derive(Debug, Clone)]
 pub struct MlpCache {
-    batch: usize,
-    /// `outs[l]`: output of layer `l` after its activation (`batch × dims[l+1]`).
+    rows: usize,
+    capacity: usize,
+    /// `outs[l]`: output of layer `l` after its activation (`rows × dims[l+1]`).
     pub(crate) outs: Vec<Vec<f32>>,
     /// `dz[l]`: loss gradient w.r.t. layer `l`'s pre-activation.
     dz: Vec<Vec<f32>>,
 }
 
 impl MlpCache {
-    /// Buffers for `shape` at exactly `batch` rows.
+    /// Buffers for `shape` holding `batch` rows.
     pub fn new(shape: &MlpShape, batch: usize) -> Self {
         let outs: Vec<Vec<f32>> = shape.dims[1..].iter().map(|&d| vec![0.0; batch * d]).collect();
-        MlpCache { batch, dz: outs.clone(), outs }
+        MlpCache { rows: batch, capacity: batch, dz: outs.clone(), outs }
     }
 
-    /// Rows this cache holds.
+    /// Rows the passes currently use.
     pub fn batch(&self) -> usize {
-        self.batch
+        self.rows
     }
 
-    /// The network output of the last forward pass (`batch × output`).
+    /// Uses only the first `rows` rows from now on.
+    ///
+    /// # Panics
+    /// If `rows` exceeds the capacity.
+    pub fn set_rows(&mut self, rows: usize) {
+        assert!(rows <= self.capacity, "{rows} rows exceed the cache capacity {}", self.capacity);
+        self.rows = rows;
+    }
+
+    /// Width of layer `l`'s output.
+    fn width(&self, l: usize) -> usize {
+        self.outs[l].len() / self.capacity.max(1)
+    }
+
+    /// Copies the activations of rows `idx` of `src` (same shape) into rows `0..idx.len()` of `self`
+    /// and uses that many rows, so a backward pass can run on a subset of a batch.
+    pub fn gather_rows(&mut self, src: &MlpCache, idx: &[usize]) {
+        self.set_rows(idx.len());
+        for l in 0..self.outs.len() {
+            let w = self.width(l);
+            for (j, &i) in idx.iter().enumerate() {
+                self.outs[l][j * w..(j + 1) * w].copy_from_slice(&src.outs[l][i * w..(i + 1) * w]);
+            }
+        }
+    }
+
+    /// The network output of the last forward pass (`rows × output`).
     pub fn output(&self) -> &[f32] {
-        self.outs.last().expect("an MLP has at least one layer")
+        let l = self.outs.len() - 1;
+        &self.outs[l][..self.rows * self.width(l)]
     }
 
     /// The last output together with the ∂loss/∂output buffer (for heads that need both).
     pub fn output_and_d_output(&mut self) -> (&[f32], &mut [f32]) {
-        let out = self.outs.last().expect("an MLP has at least one layer");
-        let d = self.dz.last_mut().expect("an MLP has at least one layer");
-        (out, d)
+        let l = self.outs.len() - 1;
+        let n = self.rows * self.width(l);
+        (&self.outs[l][..n], &mut self.dz[l][..n])
     }
 
     /// Where the caller writes ∂loss/∂output before calling [`Mlp::backward`].
     pub fn d_output_mut(&mut self) -> &mut [f32] {
-        self.dz.last_mut().expect("an MLP has at least one layer")
+        self.output_and_d_output().1
     }
 }
 
@@ -180,14 +209,15 @@ impl Mlp {
 
     /// Forward pass of `cache.batch()` rows of `x` (`batch × input`); the result is `cache.output()`.
     pub fn forward(&self, x: &[f32], cache: &mut MlpCache) {
-        let (b, last) = (cache.batch, self.shape.n_layers() - 1);
+        let (b, last) = (cache.rows, self.shape.n_layers() - 1);
         for l in 0..=last {
             let (fan_in, fan_out) = (self.shape.dims[l], self.shape.dims[l + 1]);
             let (before, rest) = cache.outs.split_at_mut(l);
-            let input = if l == 0 { x } else { &before[l - 1] };
+            let input = if l == 0 { x } else { &before[l - 1][..b * fan_in] };
+            let out = &mut rest[0][..b * fan_out];
             let w = View::new(&self.params[self.shape.weight_range(l)], fan_in, fan_out);
-            gemm(&mut rest[0], View::new(input, b, fan_in), w);
-            bias_act(&mut rest[0], &self.params[self.shape.bias_range(l)], l < last);
+            gemm(out, View::new(input, b, fan_in), w);
+            bias_act(out, &self.params[self.shape.bias_range(l)], l < last);
         }
     }
 
@@ -195,20 +225,22 @@ impl Mlp {
     /// [`MlpCache::d_output_mut`]. Writes parameter gradients into `grads` if given (overwriting), and
     /// ∂loss/∂x for input columns `col0..input` into `d_in` (`batch × (input − col0)`) if given.
     pub fn backward(&self, x: &[f32], cache: &mut MlpCache, mut grads: Option<&mut [f32]>, mut d_in: Option<(&mut [f32], usize)>) {
-        let b = cache.batch;
+        let b = cache.rows;
         for l in (0..self.shape.n_layers()).rev() {
             let (fan_in, fan_out) = (self.shape.dims[l], self.shape.dims[l + 1]);
             let (dz_before, dz_rest) = cache.dz.split_at_mut(l);
-            let dz = View::new(&dz_rest[0], b, fan_out);
-            let input = if l == 0 { x } else { &cache.outs[l - 1] };
+            let dz_l = &dz_rest[0][..b * fan_out];
+            let dz = View::new(dz_l, b, fan_out);
+            let input = if l == 0 { &x[..b * fan_in] } else { &cache.outs[l - 1][..b * fan_in] };
             if let Some(g) = grads.as_deref_mut() {
                 gemm(&mut g[self.shape.weight_range(l)], View::new(input, b, fan_in).t(), dz);
-                column_sums(&mut g[self.shape.bias_range(l)], &dz_rest[0]);
+                column_sums(&mut g[self.shape.bias_range(l)], dz_l);
             }
             let weights = &self.params[self.shape.weight_range(l)];
             if l > 0 {
-                gemm(&mut dz_before[l - 1], dz, View::new(weights, fan_in, fan_out).t());
-                relu_mask(&mut dz_before[l - 1], &cache.outs[l - 1]);
+                let d_prev = &mut dz_before[l - 1][..b * fan_in];
+                gemm(d_prev, dz, View::new(weights, fan_in, fan_out).t());
+                relu_mask(d_prev, input);
             } else if let Some((d_in, col0)) = d_in.take() {
                 let w_part = View::rows(weights, fan_out, col0, fan_in - col0);
                 gemm(d_in, dz, w_part.t());

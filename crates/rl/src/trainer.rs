@@ -220,7 +220,8 @@ fn check_len<E: std::error::Error + 'static>(what: &'static str, expected: usize
 }
 
 /// Runs one evaluation episode per seed with the deterministic (or stochastic) policy and returns
-/// the episode returns. Episodes end at termination or truncation.
+/// the episode returns. Episodes end at termination or truncation. Stochastic evaluation advances the
+/// agent's exploration stream (and so changes later training); deterministic evaluation does not.
 pub fn evaluate<E: Env>(agent: &mut Sac, env: &mut E, seeds: &[u64], deterministic: bool) -> Result<Vec<f64>, E::Error> {
     let mut returns = Vec::with_capacity(seeds.len());
     let mut action = vec![0.0; agent.act_dim()];

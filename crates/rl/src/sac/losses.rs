@@ -104,25 +104,44 @@ impl Sac {
         let [c0, c1] = &mut w.critic_b;
         let [n0, n1] = &self.critics;
         run_pair(par, [(n0, &mut *c0), (n1, &mut *c1)], |(c, cache)| c.net.forward(sa, cache));
+        let (c0, c1) = (&*c0, &*c1);
         let (mut loss, mut log_pi_mean) = (0.0f32, 0.0f32);
-        let ((q1s, d0), (q2s, d1)) = (c0.output_and_d_output(), c1.output_and_d_output());
+        let (q1s, q2s) = (c0.output(), c1.output());
+        w.min_rows.iter_mut().for_each(Vec::clear);
         for i in 0..n {
             let (q1, q2) = (q1s[i], q2s[i]);
             let lp = w.sample_b.log_prob[i];
             loss += (alpha * lp - q1.min(q2)) * inv_n;
             log_pi_mean += lp * inv_n;
-            let first = q1 <= q2;
-            d0[i] = if first { -inv_n } else { 0.0 };
-            d1[i] = if first { 0.0 } else { -inv_n };
+            w.min_rows[usize::from(q1 > q2)].push(i);
         }
-        let [da0, da1] = &mut w.d_act;
-        run_pair(par, [(n0, c0, &mut *da0), (n1, c1, &mut *da1)], |(c, cache, d_act)| c.net.backward(sa, cache, None, Some((d_act, o))));
-        for (x, &y) in da0.iter_mut().zip(da1.iter()) {
-            *x += y;
+        // ∂(−min Q)/∂a flows only through the critic that gave the min: back-propagate each critic on
+        // its own rows only (half the work of a masked full-batch pass).
+        let (full, width) = (&w.critic_b, o + a);
+        let [s0, s1] = &mut w.sub_b;
+        let [x0, x1] = &mut w.sub_sa;
+        let [g0, g1] = &mut w.sub_d_act;
+        let [r0, r1] = &w.min_rows;
+        let jobs = [(n0, &full[0], s0, x0, g0, r0), (n1, &full[1], s1, x1, g1, r1)];
+        run_pair(par, jobs, |(c, full, sub, sub_sa, d_act, rows)| {
+            if rows.is_empty() {
+                return;
+            }
+            sub.gather_rows(full, rows);
+            for (j, &i) in rows.iter().enumerate() {
+                sub_sa[j * width..(j + 1) * width].copy_from_slice(&sa[i * width..(i + 1) * width]);
+            }
+            sub.d_output_mut().fill(-inv_n);
+            c.net.backward(sub_sa, sub, None, Some((&mut d_act[..rows.len() * a], o)));
+        });
+        for (rows, sub) in w.min_rows.iter().zip(&w.sub_d_act) {
+            for (j, &i) in rows.iter().enumerate() {
+                w.d_act[i * a..(i + 1) * a].copy_from_slice(&sub[j * a..(j + 1) * a]);
+            }
         }
         w.d_logp.fill(alpha * inv_n);
         let (head, d_head) = w.actor_b.output_and_d_output();
-        w.sample_b.backward(head, &w.d_act[0], &w.d_logp, self.bounds, d_head);
+        w.sample_b.backward(head, &w.d_act, &w.d_logp, self.bounds, d_head);
         self.actor.net.backward(&batch.obs, &mut w.actor_b, Some(&mut self.actor.grads), None);
         (loss, log_pi_mean)
     }

@@ -54,8 +54,16 @@ pub(crate) struct Workspace {
     pub sa: Vec<f32>,
     /// Bellman targets y.
     pub y: Vec<f32>,
-    /// ∂L/∂a from each critic (`batch × act`).
-    pub d_act: [Vec<f32>; 2],
+    /// ∂L/∂a of the actor loss (`batch × act`), each row from the critic that gave the min.
+    pub d_act: Vec<f32>,
+    /// Rows of the batch where critic `c` gave the min (preallocated capacity `batch`).
+    pub min_rows: [Vec<usize>; 2],
+    /// Activations of those rows, for the critic backward on the subset.
+    pub sub_b: [MlpCache; 2],
+    /// Critic inputs of those rows.
+    pub sub_sa: [Vec<f32>; 2],
+    /// ∂L/∂a of those rows.
+    pub sub_d_act: [Vec<f32>; 2],
     /// ∂L/∂log π per row.
     pub d_logp: Vec<f32>,
 }
@@ -118,7 +126,11 @@ impl Workspace {
             eps_pi: zeros(b * act_dim),
             sa: zeros(b * (obs_dim + act_dim)),
             y: zeros(b),
-            d_act: [zeros(b * act_dim), zeros(b * act_dim)],
+            d_act: zeros(b * act_dim),
+            min_rows: [Vec::with_capacity(b), Vec::with_capacity(b)],
+            sub_b: [MlpCache::new(critic, b), MlpCache::new(critic, b)],
+            sub_sa: [zeros(b * (obs_dim + act_dim)), zeros(b * (obs_dim + act_dim))],
+            sub_d_act: [zeros(b * act_dim), zeros(b * act_dim)],
             d_logp: zeros(b),
         }
     }
@@ -271,9 +283,10 @@ impl Sac {
         (&self.critics[i].net.params, &self.targets[i].params)
     }
 
-    /// FLOPs of one full update (critic target, critic step, actor step; α is negligible), counting
-    /// 2·m·n·k per GEMM: forward = F, backward with parameter gradients = 2F, input-gradient-only
-    /// backward ≈ F.
+    /// Algorithmic FLOPs of one full update (critic target, critic step, actor step; α is negligible),
+    /// counting 2·m·n·k per GEMM: forward = F, backward with parameter gradients = 2F, input-gradient
+    /// backward ≈ F per critic. (The implementation runs the actor-step critic backward only on the rows
+    /// where each critic gave the min, so it executes about 6% fewer FLOPs than counted here.)
     pub fn update_flops(&self) -> f64 {
         let b = self.cfg.batch;
         let fa = self.actor.net.shape().forward_flops(b);

@@ -217,7 +217,7 @@ fn phase_timing() {
         c.net.backward(&sa, cache, Some(&mut c.grads), None);
         tb += s.elapsed().as_secs_f64();
         let s = Instant::now();
-        c.net.backward(&sa, cache, None, Some((&mut sac.work.d_act[0], 57)));
+        c.net.backward(&sa, cache, None, Some((&mut sac.work.d_act, 57)));
         tbx += s.elapsed().as_secs_f64();
     }
     eprintln!("critic fwd {:.3} ms, bwd {:.3} ms, bwd-input-only {:.3} ms", tf / 0.2, tb / 0.2, tbx / 0.2);

@@ -1,0 +1,142 @@
+//! CLI round trips on the real binary: train a stage into a temp dir (updates really running), evaluate it,
+//! read the CSV/plot/JSON outputs, resume bit-identically, and reject bad input clearly.
+use std::path::Path;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
+
+/// A tiny, fast configuration: one learned stage (stack reach), short horizon, small network, updates from
+/// step 64 on.
+const TINY: &str = r#"
+[sac]
+hidden = [32, 32]
+batch = 32
+learning_starts = 64
+buffer_size = 10000
+
+[training]
+horizon = 40
+checkpoint_every_episodes = 2
+early_stop_success = 1.01
+
+[[chains.stack]]
+name = "reach"
+gripper = "open"
+episodes = 6
+[chains.stack.skill]
+kind = "reach"
+target = "block"
+k = [-2.0, -2.0, -1.0]
+success_sq = [1.25e-4, 1.25e-4, 1.75e-4]
+"#;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(BIN).args(args).output().expect("binary runs");
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+fn write_config(dir: &Path) -> String {
+    let path = dir.join("tiny.toml");
+    std::fs::write(&path, TINY).unwrap();
+    path.to_string_lossy().into()
+}
+
+fn train(config: &str, out: &Path, episodes: &str, resume: bool) {
+    let out_s = out.to_string_lossy();
+    let mut args = vec!["train", "stack", "--config", config, "--out", &out_s, "--seed", "5", "--episodes", episodes];
+    if resume {
+        args.push("--resume");
+    }
+    let (ok, stdout, stderr) = run(&args);
+    assert!(ok, "train failed: {stdout}\n{stderr}");
+}
+
+fn csv_rows(dir: &Path) -> Vec<String> {
+    std::fs::read_to_string(dir.join("reach/train.csv")).unwrap().lines().skip(1).map(String::from).collect()
+}
+
+#[test]
+fn train_then_eval_produces_csv_plot_policy_and_json() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path());
+    let run_dir = tmp.path().join("run");
+    train(&config, &run_dir, "6", false);
+    let rows = csv_rows(&run_dir);
+    assert_eq!(rows.len(), 6);
+    let last: Vec<&str> = rows[5].split(',').collect();
+    assert_eq!(last[1], "240", "6 episodes x 40 steps");
+    assert!(last[6].parse::<f64>().unwrap() > 0.0, "critic loss logged: updates ran");
+    for f in ["reach/policy.safetensors", "reach/reward.png", "reach/summary.json", "config.toml", "run.json"] {
+        assert!(run_dir.join(f).exists(), "missing {f}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(run_dir.join("reach/summary.json")).unwrap()).unwrap();
+    assert!(summary["updates"].as_u64().unwrap() > 100, "{summary}");
+    let (ok, stdout, stderr) = run(&["eval", "stack", "--policies", &run_dir.to_string_lossy(), "--trials", "2", "--episodes", "3", "--json"]);
+    assert!(ok, "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(report["task"], "stack");
+    assert_eq!(report["stages"][0]["name"], "reach");
+    assert_eq!(report["stages"][0]["trials"].as_array().unwrap().len(), 2);
+    let mean = report["chain"]["mean"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&mean));
+    let (ok, stdout, _) = run(&["plot", &run_dir.to_string_lossy(), &run_dir.to_string_lossy(), "--out", &tmp.path().to_string_lossy()]);
+    assert!(ok && stdout.contains("reach.png"), "{stdout}");
+}
+
+#[test]
+fn resumed_training_equals_uninterrupted_training_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path());
+    let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
+    train(&config, &whole, "6", false);
+    train(&config, &split, "4", false);
+    train(&config, &split, "6", true);
+    let policy = |d: &Path| std::fs::read(d.join("reach/policy.safetensors")).unwrap();
+    assert_eq!(policy(&whole), policy(&split), "resumed policy differs from the uninterrupted one");
+    let strip_wall = |rows: Vec<String>| rows.into_iter().map(|r| r.rsplit_once(',').unwrap().0.to_string()).collect::<Vec<_>>();
+    assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
+}
+
+#[test]
+fn tasks_json_lists_sizes_and_stages() {
+    let (ok, stdout, _) = run(&["tasks", "--json"]);
+    assert!(ok);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let door = &v[0];
+    assert_eq!((door["task"].as_str(), door["obs_dim"].as_u64(), door["action_dim"].as_u64()), (Some("door"), Some(46), Some(8)));
+    let names: Vec<&str> = door["stages"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["reach", "grasp", "turn", "pull"]);
+    assert_eq!(door["stages"][1]["kind"], "scripted");
+    assert_eq!(v[3]["obs_dim"], 57);
+}
+
+#[test]
+fn bad_input_gives_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (ok, _, stderr) = run(&["eval", "cupboard"]);
+    assert!(!ok && stderr.contains("unknown task 'cupboard'"), "{stderr}");
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(&bad, "[training]\nhorizonn = 3\n").unwrap();
+    let (ok, _, stderr) = run(&["config", "--check", &bad.to_string_lossy()]);
+    assert!(!ok && stderr.contains("horizonn"), "{stderr}");
+    std::fs::write(&bad, "[training]\nhorizon = 0\n").unwrap();
+    let (ok, _, stderr) = run(&["config", "--check", &bad.to_string_lossy()]);
+    assert!(!ok && stderr.contains("training.horizon"), "{stderr}");
+    let (ok, _, stderr) = run(&["eval", "door", "--policies", &tmp.path().to_string_lossy(), "--episodes", "1", "--trials", "1"]);
+    assert!(!ok && stderr.contains("no trained policy for stage 'reach'"), "{stderr}");
+    let corrupt = tmp.path().join("reach");
+    std::fs::create_dir_all(&corrupt).unwrap();
+    std::fs::write(corrupt.join("policy.safetensors"), b"not a safetensors file").unwrap();
+    let (ok, _, stderr) = run(&["eval", "door", "--policies", &tmp.path().to_string_lossy(), "--episodes", "1", "--trials", "1"]);
+    assert!(!ok && stderr.to_lowercase().contains("policy.safetensors"), "{stderr}");
+}
+
+#[test]
+fn export_xml_writes_a_self_contained_scene() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("door.xml");
+    let (ok, _, stderr) = run(&["export-xml", "door", "--out", &out.to_string_lossy()]);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("latch") && !text.contains("<include"), "exported scene must be self-contained");
+}
