@@ -26,7 +26,7 @@
       </default>
       <default class="finger">
         <joint type="slide" axis="0 1 0" range="0 0.04" damping="20" armature="0.05" frictionloss="0.1"/>
-        <geom contype="1" conaffinity="2" condim="4" friction="1.5 0.02 0.0001" solref="0.005 1"
+        <geom contype="1" conaffinity="2" condim="4" friction="1.5 0.005 0.0001" solref="0.005 1"
               solimp="0.95 0.99 0.001" rgba="0.2 0.2 0.2 1" group="3"/>
       </default>
     </default>

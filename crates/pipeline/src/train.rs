@@ -131,7 +131,6 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         }
     }
     save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
-    trainer.agent().export_policy(&dir.join(POLICY_FILE))?;
     let summary = StageSummary {
         task: req.task.name().into(),
         stage: stage.name.clone(),
@@ -151,6 +150,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
 
 fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
     trainer.save_checkpoint(ckpt, true)?;
+    trainer.agent().export_policy(&dir.join(POLICY_FILE))?;
     write_csv(csv, rows)?;
     if let Err(e) = plot_stage_curves(&dir.join("reward.png"), stage, rows) {
         tracing::warn!(%e, "could not draw the learning curve");

@@ -18,14 +18,19 @@ pub const ROOFLINE_GEMM_SIZE: usize = 256;
 pub const ROOFLINE_REPS: usize = 50;
 /// Untimed updates before timing starts.
 pub const WARMUP_UPDATES: usize = 10;
+/// Timed updates are split into this many equal chunks; the median chunk gives `updates_per_s`.
+pub const TIMING_CHUNKS: usize = 10;
 /// Transitions of random data the benchmark buffer holds.
 pub const BENCH_BUFFER: usize = 10_000;
 
 /// Result of [`bench_sac`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SacBench {
-    /// Full SAC updates per second (single thread).
+    /// Full SAC updates per second: the median over [`TIMING_CHUNKS`] chunks of the timed updates
+    /// (robust to bursts of other load on a shared machine).
     pub updates_per_s: f64,
+    /// Updates per second over all timed updates (mean rate).
+    pub updates_per_s_overall: f64,
     /// Best-of-reps GFLOP/s of a 256³ f32 GEMM with the networks' GEMM.
     pub gemm_gflops: f64,
     /// Analytic FLOPs of one update divided by the measured time per update, in GFLOP/s.
@@ -52,7 +57,7 @@ pub fn gemm_gflops(n: usize) -> f64 {
     2.0 * (n * n * n) as f64 / best / 1e9
 }
 
-/// Times `updates` single-threaded SAC updates with hidden layers `[hidden, hidden]` on random replay
+/// Times about `updates` (rounded up to a multiple of [`TIMING_CHUNKS`]) single-threaded SAC updates with hidden layers `[hidden, hidden]` on random replay
 /// data.
 pub fn bench_sac(hidden: usize, batch: usize, obs: usize, act: usize, updates: usize, seed: u64) -> Result<SacBench, SacError> {
     let cfg = SacConfig { hidden: vec![hidden, hidden], batch, buffer_size: BENCH_BUFFER.max(batch), ..SacConfig::default() };
@@ -78,14 +83,21 @@ pub fn bench_sac_config(cfg: &SacConfig, obs: usize, act: usize, updates: usize,
         buffer.sample_into(&mut rng, &mut b);
         sac.update(&b)?;
     }
-    let t = Instant::now();
-    for _ in 0..updates.max(1) {
-        buffer.sample_into(&mut rng, &mut b);
-        sac.update(&b)?;
+    let chunk = updates.div_ceil(TIMING_CHUNKS).max(1);
+    let mut chunk_secs = Vec::with_capacity(TIMING_CHUNKS);
+    for _ in 0..TIMING_CHUNKS {
+        let t = Instant::now();
+        for _ in 0..chunk {
+            buffer.sample_into(&mut rng, &mut b);
+            sac.update(&b)?;
+        }
+        chunk_secs.push(t.elapsed().as_secs_f64());
     }
-    let per_update = t.elapsed().as_secs_f64() / updates.max(1) as f64;
+    let overall = chunk_secs.iter().sum::<f64>() / (chunk * TIMING_CHUNKS) as f64;
+    chunk_secs.sort_by(f64::total_cmp);
+    let per_update = chunk_secs[TIMING_CHUNKS / 2] / chunk as f64;
     let gflop = sac.update_flops() / 1e9;
     let gemm = gemm_gflops(ROOFLINE_GEMM_SIZE);
     let update_gflops = gflop / per_update;
-    Ok(SacBench { updates_per_s: 1.0 / per_update, gemm_gflops: gemm, update_gflops, roofline_fraction: update_gflops / gemm, gflop_per_update: gflop })
+    Ok(SacBench { updates_per_s: 1.0 / per_update, updates_per_s_overall: 1.0 / overall, gemm_gflops: gemm, update_gflops, roofline_fraction: update_gflops / gemm, gflop_per_update: gflop })
 }

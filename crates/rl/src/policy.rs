@@ -6,7 +6,7 @@ use std::path::Path;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::checkpoint::io::{parse_json, read_file, write_atomic, TensorReader, TensorSet};
+use crate::checkpoint::io::{parse_json, read_file, TensorReader, TensorSet};
 use crate::error::CheckpointError;
 use crate::mlp::{Mlp, MlpCache, MlpShape};
 use crate::rng::{stream, Stream};
@@ -137,7 +137,6 @@ impl Sac {
         let json = serde_json::to_string(&meta).map_err(|e| CheckpointError::Corrupt { path: path.to_path_buf(), reason: e.to_string() })?;
         let mut set = TensorSet::default();
         set.net(ACTOR_PREFIX, self.actor.net.shape(), &self.actor.net.params);
-        let bytes = set.serialize(HashMap::from([(POLICY_META_KEY.to_string(), json)]), path)?;
-        write_atomic(path, &bytes)
+        set.write_atomic(HashMap::from([(POLICY_META_KEY.to_string(), json)]), path)
     }
 }

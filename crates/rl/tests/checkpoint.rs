@@ -41,7 +41,9 @@ fn resume_continues_exactly_like_uninterrupted_training() {
     a.run_episodes(&mut e, 8).expect("toy env");
     assert!(a.updates() > 0, "updates must have started before the checkpoint");
     a.save_checkpoint(dir.path(), true).expect("save");
-    assert!(dir.path().join("checkpoint.json").exists());
+    let mut names: Vec<String> = std::fs::read_dir(dir.path()).expect("list").map(|e| e.expect("entry").file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert_eq!(names, ["checkpoint.json", "checkpoint.safetensors"], "no temporary files may remain");
     let mut b = Trainer::resume(dir.path(), &env()).expect("load");
     assert_eq!(weights(&a), weights(&b));
     assert_eq!(a.rng_states(), b.rng_states());
@@ -94,7 +96,7 @@ fn rewrite(path: &Path, bytes: &[u8], edit: impl Fn(&str, &[usize], &[u8]) -> Op
 }
 
 fn v_dtype(name: &str) -> safetensors::Dtype {
-    if name.starts_with("rng.") { safetensors::Dtype::U8 } else { safetensors::Dtype::F32 }
+    if name.starts_with("rng.") || name.starts_with("stats.") { safetensors::Dtype::U8 } else { safetensors::Dtype::F32 }
 }
 
 #[test]

@@ -11,6 +11,8 @@ const MAX_STEP: f32 = 0.1;
 const HORIZON: usize = 50;
 /// Mean evaluation return the trained policy must exceed (random policy: about −45).
 const THRESHOLD: f64 = -12.0;
+/// Radius of the terminating variant (reaching the goal ends the episode with reward 0).
+const GOAL_RADIUS: f32 = 0.1;
 /// Environment steps of training.
 const TRAIN_STEPS: usize = 6000;
 
@@ -31,11 +33,10 @@ fn eval_seeds() -> Vec<u64> {
     (1_000..1_020).collect()
 }
 
-#[test]
-fn sac_learns_point_mass_and_random_does_not() {
+/// Trains on `env` and asserts the learned policy beats [`THRESHOLD`] while a random one does not.
+fn assert_learns(mut env: PointMass, seed: u64) {
     let start = Instant::now();
-    let mut env = PointMass::new(MAX_STEP, HORIZON);
-    let mut trainer = Trainer::new(4, 2, &config(), 7).expect("valid config");
+    let mut trainer = Trainer::new(4, 2, &config(), seed).expect("valid config");
     let random = evaluate_random(&mut env);
     assert!(random < THRESHOLD, "random policy already meets the threshold: {random}");
     while trainer.env_steps() < TRAIN_STEPS as u64 {
@@ -46,6 +47,18 @@ fn sac_learns_point_mass_and_random_does_not() {
     let mean = returns.iter().sum::<f64>() / returns.len() as f64;
     eprintln!("random {random:.2}, trained {mean:.2}, updates {}, {:?}", trainer.updates(), start.elapsed());
     assert!(mean > THRESHOLD, "trained mean return {mean} does not beat {THRESHOLD}");
+}
+
+#[test]
+fn sac_learns_point_mass_and_random_does_not() {
+    assert_learns(PointMass::new(MAX_STEP, HORIZON), 7);
+}
+
+#[test]
+fn sac_learns_point_mass_with_goal_termination() {
+    let mut env = PointMass::new(MAX_STEP, HORIZON);
+    env.goal_radius = GOAL_RADIUS;
+    assert_learns(env, 8);
 }
 
 /// Mean return of uniform random actions on the evaluation seeds.

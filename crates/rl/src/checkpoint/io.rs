@@ -5,8 +5,10 @@ use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use safetensors::tensor::{Dtype, TensorView};
-use safetensors::SafeTensors;
+use std::borrow::Cow;
+
+use safetensors::tensor::{Dtype, View};
+use safetensors::{SafeTensorError, SafeTensors};
 
 use crate::error::CheckpointError;
 use crate::mlp::MlpShape;
@@ -19,16 +21,22 @@ pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CheckpointEr
     move |source| CheckpointError::Io { path: path.to_path_buf(), source }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename,
-/// then fsync of the directory.
+/// Writes `bytes` to `path` atomically (see [`atomic_with`]).
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CheckpointError> {
+    atomic_with(path, |tmp| {
+        let mut file = File::create(tmp).map_err(io_err(tmp))?;
+        file.write_all(bytes).map_err(io_err(tmp))
+    })
+}
+
+/// Atomic replacement of `path`: `write` fills a temporary file in the same directory, which is then
+/// fsynced and renamed over `path`, followed by an fsync of the directory.
+fn atomic_with(path: &Path, write: impl FnOnce(&Path) -> Result<(), CheckpointError>) -> Result<(), CheckpointError> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp"));
-    let mut file = File::create(&tmp).map_err(io_err(&tmp))?;
-    file.write_all(bytes).map_err(io_err(&tmp))?;
-    file.sync_all().map_err(io_err(&tmp))?;
-    drop(file);
+    write(&tmp)?;
+    File::options().write(true).open(&tmp).and_then(|f| f.sync_all()).map_err(io_err(&tmp))?;
     fs::rename(&tmp, path).map_err(io_err(path))?;
     // Persist the rename itself; not every platform can open a directory, so failure is tolerated.
     if let Ok(d) = File::open(dir) {
@@ -37,26 +45,77 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CheckpointEr
     Ok(())
 }
 
-/// Tensors collected for one safetensors file.
-#[derive(Default)]
-pub(crate) struct TensorSet {
-    entries: Vec<(String, Dtype, Vec<usize>, Vec<u8>)>,
+/// Tensor contents: borrowed f32 data (written without an extra copy) or owned bytes.
+enum TensorData<'a> {
+    F32(&'a [f32]),
+    Bytes(Vec<u8>),
 }
 
-impl TensorSet {
+/// One tensor to be written.
+struct Entry<'a> {
+    dtype: Dtype,
+    shape: Vec<usize>,
+    data: TensorData<'a>,
+}
+
+impl View for &Entry<'_> {
+    fn dtype(&self) -> Dtype {
+        self.dtype
+    }
+
+    fn shape(&self) -> &[usize] {
+        &self.shape
+    }
+
+    fn data(&self) -> Cow<'_, [u8]> {
+        match &self.data {
+            TensorData::Bytes(b) => Cow::Borrowed(b),
+            TensorData::F32(v) => f32_bytes(v),
+        }
+    }
+
+    fn data_len(&self) -> usize {
+        match &self.data {
+            TensorData::Bytes(b) => b.len(),
+            TensorData::F32(v) => v.len() * F32_BYTES,
+        }
+    }
+}
+
+/// Little-endian bytes of an f32 slice (borrowed on little-endian targets).
+fn f32_bytes(v: &[f32]) -> Cow<'_, [u8]> {
+    #[cfg(target_endian = "little")]
+    {
+        // SAFETY: f32 has no padding and u8 has alignment 1; the byte view covers exactly the slice's
+        // memory and lives as long as the borrow of `v`.
+        Cow::Borrowed(unsafe { std::slice::from_raw_parts(v.as_ptr().cast::<u8>(), std::mem::size_of_val(v)) })
+    }
+    #[cfg(not(target_endian = "little"))]
+    {
+        Cow::Owned(v.iter().flat_map(|x| x.to_le_bytes()).collect())
+    }
+}
+
+/// Tensors collected for one safetensors file, borrowing the f32 data they write.
+#[derive(Default)]
+pub(crate) struct TensorSet<'a> {
+    entries: Vec<(String, Entry<'a>)>,
+}
+
+impl<'a> TensorSet<'a> {
     /// Adds an f32 tensor.
-    pub fn f32(&mut self, name: impl Into<String>, shape: Vec<usize>, data: &[f32]) {
-        let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
-        self.entries.push((name.into(), Dtype::F32, shape, bytes));
+    pub fn f32(&mut self, name: impl Into<String>, shape: Vec<usize>, data: &'a [f32]) {
+        self.entries.push((name.into(), Entry { dtype: Dtype::F32, shape, data: TensorData::F32(data) }));
     }
 
     /// Adds a 1-D u8 tensor.
     pub fn u8(&mut self, name: impl Into<String>, data: &[u8]) {
-        self.entries.push((name.into(), Dtype::U8, vec![data.len()], data.to_vec()));
+        let entry = Entry { dtype: Dtype::U8, shape: vec![data.len()], data: TensorData::Bytes(data.to_vec()) };
+        self.entries.push((name.into(), entry));
     }
 
     /// Adds a flat MLP-layout vector as `{prefix}.layer{l}.weight` / `.bias` tensors.
-    pub fn net(&mut self, prefix: &str, shape: &MlpShape, flat: &[f32]) {
+    pub fn net(&mut self, prefix: &str, shape: &MlpShape, flat: &'a [f32]) {
         for l in 0..shape.n_layers() {
             let (i, o) = (shape.dims()[l], shape.dims()[l + 1]);
             self.f32(format!("{prefix}.layer{l}.weight"), vec![i, o], &flat[shape.weight_range(l)]);
@@ -64,15 +123,15 @@ impl TensorSet {
         }
     }
 
-    /// Serialises all tensors with `metadata` into safetensors bytes.
-    pub fn serialize(&self, metadata: HashMap<String, String>, path: &Path) -> Result<Vec<u8>, CheckpointError> {
-        let views: Result<Vec<(String, TensorView<'_>)>, _> = self
-            .entries
-            .iter()
-            .map(|(n, d, s, b)| TensorView::new(*d, s.clone(), b).map(|v| (n.clone(), v)))
-            .collect();
-        let corrupt = |e: safetensors::SafeTensorError| CheckpointError::Corrupt { path: path.to_path_buf(), reason: e.to_string() };
-        safetensors::serialize(views.map_err(corrupt)?, &Some(metadata)).map_err(corrupt)
+    /// Streams all tensors with `metadata` into `path` atomically.
+    pub fn write_atomic(&self, metadata: HashMap<String, String>, path: &Path) -> Result<(), CheckpointError> {
+        atomic_with(path, |tmp| {
+            let views = self.entries.iter().map(|(n, e)| (n.as_str(), e));
+            safetensors::serialize_to_file(views, &Some(metadata), tmp).map_err(|e| match e {
+                SafeTensorError::IoError(source) => CheckpointError::Io { path: tmp.to_path_buf(), source },
+                other => CheckpointError::Corrupt { path: path.to_path_buf(), reason: other.to_string() },
+            })
+        })
     }
 }
 

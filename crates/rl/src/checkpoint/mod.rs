@@ -18,7 +18,7 @@ use crate::trainer::{Counters, Trainer};
 use io::{parse_json, read_file, write_atomic, TensorReader, TensorSet};
 
 /// Format version written and accepted by this code.
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 1;
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 2;
 /// File name of the tensors inside a checkpoint directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.safetensors";
 /// File name of the human-readable metadata copy.
@@ -58,10 +58,38 @@ pub struct CheckpointMeta {
     pub alpha_adam_step: Option<u64>,
     /// Replay buffer contents, if included.
     pub buffer: Option<BufferMeta>,
-    /// The trainer's last update statistics.
-    pub last_update: Option<UpdateStats>,
-    /// The agent's last statistics (carried across skipped actor updates).
-    pub agent_last_stats: UpdateStats,
+    /// Whether the trainer had update statistics (stored bit-exactly in tensor `stats.trainer`, as
+    /// JSON cannot hold non-finite losses; the agent's own are in `stats.agent`).
+    pub has_last_update: bool,
+}
+
+/// Bytes of serialised [`UpdateStats`]: six f32 values and one flag byte.
+const STATS_BYTES: usize = 6 * 4 + 1;
+
+/// Bit-exact serialisation of update statistics (little-endian f32s, then the flag).
+fn stats_bytes(s: &UpdateStats) -> [u8; STATS_BYTES] {
+    let mut out = [0u8; STATS_BYTES];
+    let values = [s.critic_loss, s.actor_loss, s.alpha_loss, s.alpha, s.q_mean, s.log_pi_mean];
+    for (chunk, v) in out.chunks_exact_mut(4).zip(values) {
+        chunk.copy_from_slice(&v.to_le_bytes());
+    }
+    out[STATS_BYTES - 1] = u8::from(s.actor_updated);
+    out
+}
+
+/// Reads statistics written by [`stats_bytes`] from tensor `name`.
+fn read_stats(r: &TensorReader<'_>, name: &str) -> Result<UpdateStats, CheckpointError> {
+    let b = r.u8_array::<STATS_BYTES>(name)?;
+    let f = |i: usize| f32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
+    Ok(UpdateStats {
+        critic_loss: f(0),
+        actor_loss: f(1),
+        alpha_loss: f(2),
+        alpha: f(3),
+        q_mean: f(4),
+        log_pi_mean: f(5),
+        actor_updated: b[STATS_BYTES - 1] != 0,
+    })
 }
 
 /// The five trainer/agent RNG streams and their tensor names.
@@ -82,13 +110,13 @@ impl Trainer {
         let mut set = TensorSet::default();
         self.agent_tensors(&mut set);
         for (name, rng) in RNG_NAMES.iter().zip(self.rngs()) {
+            // RNG states are small owned byte arrays.
             set.u8(*name, &rng_state(rng));
         }
         if include_buffer {
             self.buffer_tensors(&mut set);
         }
-        let bytes = set.serialize(HashMap::from([(META_KEY.to_string(), meta_json.clone())]), &path)?;
-        write_atomic(&path, &bytes)?;
+        set.write_atomic(HashMap::from([(META_KEY.to_string(), meta_json.clone())]), &path)?;
         write_atomic(&dir.join(CHECKPOINT_META_FILE), meta_json.as_bytes())?;
         Ok(path)
     }
@@ -114,7 +142,7 @@ impl Trainer {
             t.restore_buffer(&reader, b, &path)?;
         }
         t.counters = meta.counters;
-        t.last_update = meta.last_update;
+        t.last_update = if meta.has_last_update { Some(read_stats(&reader, "stats.trainer")?) } else { None };
         Ok(t)
     }
 
@@ -152,13 +180,12 @@ impl Trainer {
             adam_steps: [s.actor.adam.t, s.critics[0].adam.t, s.critics[1].adam.t],
             alpha_adam_step: s.alpha_adam.as_ref().map(|a| a.t),
             buffer: include_buffer.then_some(BufferMeta { len: self.buffer.len, next: self.buffer.next }),
-            last_update: self.last_update,
-            agent_last_stats: s.last_stats,
+            has_last_update: self.last_update.is_some(),
         }
     }
 
     /// Networks, Adam moments and log α of the agent.
-    fn agent_tensors(&self, set: &mut TensorSet) {
+    fn agent_tensors<'a>(&'a self, set: &mut TensorSet<'a>) {
         let s = &self.sac;
         let a_shape = s.actor.net.shape();
         set.net("actor", a_shape, &s.actor.net.params);
@@ -171,7 +198,11 @@ impl Trainer {
             set.net(&format!("adam_m.critic{i}"), c.net.shape(), &c.adam.m);
             set.net(&format!("adam_v.critic{i}"), c.net.shape(), &c.adam.v);
         }
-        set.f32("log_alpha", vec![1], &[s.log_alpha]);
+        set.f32("log_alpha", vec![1], std::slice::from_ref(&s.log_alpha));
+        set.u8("stats.agent", &stats_bytes(&s.last_stats));
+        if let Some(stats) = &self.last_update {
+            set.u8("stats.trainer", &stats_bytes(stats));
+        }
         if let Some(a) = &s.alpha_adam {
             set.f32("adam_m.log_alpha", vec![1], &a.m);
             set.f32("adam_v.log_alpha", vec![1], &a.v);
@@ -204,12 +235,12 @@ impl Trainer {
             a.t = meta.alpha_adam_step.unwrap_or(0);
         }
         s.updates = meta.updates;
-        s.last_stats = meta.agent_last_stats;
+        s.last_stats = read_stats(r, "stats.agent")?;
         Ok(())
     }
 
     /// The filled part of the replay buffer.
-    fn buffer_tensors(&self, set: &mut TensorSet) {
+    fn buffer_tensors<'a>(&'a self, set: &mut TensorSet<'a>) {
         let b = &self.buffer;
         let (n, o, a) = (b.len, b.obs_dim(), b.act_dim());
         set.f32("buffer.obs", vec![n, o], &b.obs[..n * o]);
@@ -234,5 +265,23 @@ impl Trainer {
         r.f32_into("buffer.terminated", &[n], &mut b.terminated[..n])?;
         (b.len, b.next) = (meta.len, meta.next);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn update_stats_round_trip_bit_exactly_even_when_not_finite() {
+        let stats = UpdateStats { critic_loss: f32::NAN, actor_loss: f32::INFINITY, alpha_loss: -0.0, alpha: 0.3, q_mean: -1e-30, log_pi_mean: 2.5, actor_updated: true };
+        let mut set = TensorSet::default();
+        set.u8("stats.agent", &stats_bytes(&stats));
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("s.safetensors");
+        set.write_atomic(HashMap::new(), &path).expect("write");
+        let bytes = read_file(&path).expect("read");
+        let back = read_stats(&TensorReader::parse(&bytes, &path).expect("parse"), "stats.agent").expect("stats");
+        assert_eq!(stats_bytes(&back), stats_bytes(&stats));
     }
 }

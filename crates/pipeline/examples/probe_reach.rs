@@ -1,0 +1,31 @@
+//! Diagnostic: run a trained reach policy and print the final per-axis errors (m) to its target.
+//! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
+use skillchain_pipeline::rollout::run_learned;
+use skillchain_pipeline::store::load_policies;
+use skillchain_pipeline::RunConfig;
+use skillchain_tasks::skills::{reach_point, Skill};
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let dir = PathBuf::from(&args[1]);
+    let task: TaskKind = args[2].parse().unwrap();
+    let stage_name = args.get(3).cloned().unwrap_or_else(|| "reach".into());
+    let episodes: u64 = args.get(4).map(|s| s.parse().unwrap()).unwrap_or(10);
+    let cfg = RunConfig::default();
+    let stages = cfg.chains.of(task);
+    let k = stages.iter().position(|s| s.name == stage_name).unwrap();
+    let mut policies = load_policies(&dir, task, stages, k + 1, 0).unwrap();
+    let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
+    for e in 0..episodes {
+        env.reset(1000 + e);
+        let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, false, &mut |_, _| {}).unwrap();
+        let q = env.quantities();
+        if let Skill::Reach(r) = &stages[k].skill {
+            let t = reach_point(r.target, &r.offset, &q).unwrap();
+            let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
+            println!("episode {e}: success {} err {:?}", out.success, err);
+        }
+    }
+}
