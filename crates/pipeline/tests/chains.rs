@@ -1,0 +1,88 @@
+//! Chain order, start-state hand-over and config validation.
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use skillchain_pipeline::config::RunConfig;
+use skillchain_pipeline::rollout::{run_learned, ChainPolicies};
+use skillchain_pipeline::start_states::build_pool;
+use skillchain_rl::{Policy, Sac, SacConfig};
+use skillchain_tasks::chains::{GripperMode, StageConfig};
+use skillchain_tasks::skills::{ReachSkill, ReachTarget, Skill};
+use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+
+fn loose_reach(name: &str) -> StageConfig {
+    StageConfig {
+        name: name.into(),
+        skill: Skill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false }),
+        gripper: GripperMode::Open,
+        episodes: Some(1),
+    }
+}
+
+fn random_policy(dir: &std::path::Path, seed: u64) -> Policy {
+    let cfg = SacConfig { hidden: vec![16, 16], ..SacConfig::default() };
+    let sac = Sac::new(TaskKind::Stack.obs_dim(), 8, &cfg, seed).unwrap();
+    let path = dir.join(format!("p{seed}.safetensors"));
+    sac.export_policy(&path).unwrap();
+    Policy::load(&path, 0).unwrap()
+}
+
+#[test]
+fn start_states_are_the_states_the_previous_stage_ended_in() {
+    let tmp = tempfile::tempdir().unwrap();
+    let stages = vec![loose_reach("first"), loose_reach("second")];
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), Some(random_policy(tmp.path(), 2))];
+    let pool = build_pool(&mut env, &stages, &mut policies, 1, 3, 2, 50, 99).unwrap();
+    assert_eq!(pool.states.len(), 3);
+    assert_eq!(pool.attempts, 3, "a criterion that always holds succeeds every time");
+    // Replay by hand: same reset seeds, the first stage's policy, stop at success.
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut policy = random_policy(tmp.path(), 1);
+    for state in &pool.states {
+        env.reset(rng.next_u64());
+        let out = run_learned(&mut env, &stages[0], &mut policy, 50, true, &mut |_, _| {}).unwrap();
+        assert!(out.success && out.steps == 1);
+        assert_eq!(&env.snapshot(), state);
+    }
+    assert_ne!(pool.states[0], pool.states[1], "different resets give different start states");
+}
+
+#[test]
+fn a_pool_that_cannot_fill_fails_clearly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut first = loose_reach("first");
+    if let Skill::Reach(r) = &mut first.skill {
+        r.success_sq = [1e-12; 3];
+    }
+    let stages = vec![first, loose_reach("second")];
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), None];
+    let err = build_pool(&mut env, &stages, &mut policies, 1, 2, 2, 5, 1).unwrap_err().to_string();
+    assert!(err.contains("0 times in 4 attempts"), "{err}");
+}
+
+#[test]
+fn default_config_round_trips_through_toml() {
+    let cfg = RunConfig::default();
+    let again = RunConfig::from_toml(&cfg.to_toml()).unwrap();
+    assert_eq!(cfg, again);
+    let door: Vec<&str> = cfg.chains.door.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(door, ["reach", "grasp", "turn", "pull"]);
+}
+
+#[test]
+fn invalid_configs_name_the_key() {
+    let cases = [
+        ("[sac]\nbatchh = 3\n", "batchh"),
+        ("[training]\nhorizon = 0\n", "training.horizon"),
+        ("[env]\ninit_noise_std = -1.0\n", "env.init_noise_std"),
+        ("[env.stack]\nxy = [0.1, -0.1]\n", "env.stack.xy"),
+        ("[training]\nenergy_weight = 0.5\n", "training.energy_weight"),
+        ("[[chains.door]]\nname = \"reach\"\n[chains.door.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [-1.0, -1.0, -1.0]\nsuccess_sq = [1e-4, 1e-4, 1e-4]\n", "skill does not apply"),
+        ("[[chains.stack]]\nname = \"reach\"\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [1.0, -1.0, -1.0]\nsuccess_sq = [1e-4, 1e-4, 1e-4]\n", "k must be finite and <= 0"),
+    ];
+    for (text, needle) in cases {
+        let err = RunConfig::from_toml(text).unwrap_err().to_string();
+        assert!(err.contains(needle), "config {text:?}: error '{err}' does not mention '{needle}'");
+    }
+}
