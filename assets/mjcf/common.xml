@@ -17,6 +17,7 @@
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" width="256" height="256"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.82 0.9" rgb2="0.35 0.4 0.48" width="128" height="128"/>
     <material name="floor" texture="grid" texrepeat="6 6"/>
     <material name="table" rgba="0.55 0.42 0.3 1"/>
   </asset>
@@ -24,6 +25,6 @@
     <light name="key" pos="0.2 -0.8 2.5" dir="-0.1 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <light name="fill" pos="-1 1 2" dir="0.4 -0.4 -1" directional="true" diffuse="0.3 0.3 0.3"/>
     <geom name="floor" class="world" type="plane" size="3 3 0.1" material="floor"/>
-    <camera name="front" pos="1.3 0 1.45" xyaxes="0 1 0 -0.42 0 0.91" fovy="45"/>
+    <camera name="front" pos="0.95 0.7 1.6" xyaxes="-0.581 0.814 0 -0.327 -0.233 0.916" fovy="42"/>
   </worldbody>
 </mujoco>

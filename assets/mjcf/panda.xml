@@ -20,14 +20,14 @@
   <default>
     <default class="panda">
       <joint type="hinge" axis="0 0 1" limited="true" armature="0.1" frictionloss="0.1"/>
-      <geom contype="1" conaffinity="2" condim="3" group="3" rgba="0.95 0.95 0.95 1" density="0"/>
+      <geom contype="1" conaffinity="2" condim="3" group="1" rgba="0.95 0.95 0.95 1" density="0"/>
       <default class="panda_visual">
         <geom contype="0" conaffinity="0" group="1" density="0"/>
       </default>
       <default class="finger">
         <joint type="slide" axis="0 1 0" range="0 0.04" damping="20" armature="0.05" frictionloss="0.1"/>
         <geom contype="1" conaffinity="2" condim="4" friction="1.5 0.005 0.0001" solref="0.005 1"
-              solimp="0.95 0.99 0.001" rgba="0.2 0.2 0.2 1" group="3"/>
+              solimp="0.95 0.99 0.001" rgba="0.2 0.2 0.2 1" group="1"/>
       </default>
     </default>
   </default>

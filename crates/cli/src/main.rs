@@ -18,6 +18,8 @@ enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate trained policies: each stage's success rate per trial (paper Tables 4-12) and the full chain.
     Eval(commands::eval::EvalArgs),
+    /// Render the chain with the trained policies to a GIF or MP4 (headless, MuJoCo's renderer + OSMesa).
+    Render(commands::render::RenderArgs),
     /// Redraw learning curves (PNG) from run directories, several runs overlaid.
     Plot(commands::plot::PlotArgs),
     /// Print the default configuration (or validate a file) as TOML.
@@ -40,6 +42,7 @@ fn main() -> anyhow::Result<()> {
         Command::Train(args) => commands::train::run(&args),
         Command::Eval(args) => commands::eval::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Render(args) => commands::render::run(&args),
         Command::Config(args) => commands::config::run(&args),
         Command::Tasks(args) => commands::tasks::run(&args),
         Command::ExportXml(args) => commands::export::run(&args),

@@ -1,5 +1,6 @@
 //! Pipeline: chains of stages, start states (paper Remark 1), training of each learned stage with SAC,
 //! evaluation (per stage, as the paper's Tables 4-12, and the full chain), run directories and plots.
+pub mod animation;
 pub mod config;
 pub mod curves;
 pub mod eval;

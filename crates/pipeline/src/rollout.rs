@@ -18,7 +18,7 @@ pub struct StageOutcome {
 }
 
 /// Called after every control step with the stage index and the step within the stage (for rendering).
-pub type StepHook<'a> = &'a mut dyn FnMut(&TaskEnv, usize, usize);
+pub type StepHook<'a> = &'a mut dyn FnMut(&mut TaskEnv, usize, usize);
 
 /// Applies a learned stage's gripper mode to the policy's 8th output.
 pub fn gripper_channel(mode: GripperMode, policy_value: f64) -> f64 {
@@ -47,7 +47,7 @@ pub fn run_learned(
     policy: &mut Policy,
     horizon: usize,
     stop_on_success: bool,
-    hook: &mut dyn FnMut(&TaskEnv, usize),
+    hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
     let mut obs = Vec::with_capacity(env.task().obs_dim());
     let mut act = vec![0.0f32; 8];
@@ -71,7 +71,7 @@ pub fn run_learned(
 }
 
 /// Holds the arm (zero torque on top of compensation) with a fixed gripper command for `steps`.
-fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usize, t0: usize, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let mut a = [0.0; 8];
     a[7] = gripper;
     if let Some((j, v)) = joint {
@@ -90,7 +90,7 @@ fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usi
 ///
 /// # Errors
 /// Simulation errors other than instability.
-pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     if let Some(steps) = hold(env, 1.0, None, s.close_steps, 0, hook)? {
         return Ok(StageOutcome { success: false, steps, unstable: true });
     }
@@ -101,7 +101,7 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&TaskEn
 ///
 /// # Errors
 /// Simulation errors other than instability.
-pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     let total = s.open_steps + s.retreat_steps;
     let retreat = Some((s.retreat_joint - 1, s.retreat_action));
     for (gripper, joint, steps, t0) in [(-1.0, None, s.open_steps, 0), (-1.0, retreat, s.retreat_steps, s.open_steps)] {
@@ -129,7 +129,7 @@ pub fn run_stage(
     stage: &StageConfig,
     policy: Option<&mut Policy>,
     horizon: usize,
-    hook: &mut dyn FnMut(&TaskEnv, usize),
+    hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
     match (&stage.skill, policy) {
         (Skill::Grasp(g), _) => run_grasp(env, g, hook),
@@ -154,7 +154,7 @@ pub fn run_chain(
 ) -> Result<Vec<StageOutcome>, SimError> {
     let mut outcomes = Vec::with_capacity(end);
     for (k, stage) in stages[..end].iter().enumerate() {
-        let out = run_stage(env, stage, policies[k].as_mut(), horizon, &mut |e, t| hook(e, k, t))?;
+        let out = run_stage(env, stage, policies[k].as_mut(), horizon, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
         outcomes.push(out);
         if !out.success {
             break;

@@ -7,6 +7,7 @@ pub mod controller;
 pub mod error;
 pub mod math;
 pub mod panda;
+pub mod render;
 pub mod simulation;
 pub mod state;
 

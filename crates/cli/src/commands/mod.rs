@@ -5,5 +5,6 @@ pub mod config;
 pub mod eval;
 pub mod export;
 pub mod plot;
+pub mod render;
 pub mod tasks;
 pub mod train;

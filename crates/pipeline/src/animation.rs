@@ -1,0 +1,193 @@
+//! Rendered rollouts: run a task's chain with the trained policies and write an animation from the scene's
+//! fixed `front` camera, captioned with the stage and step. GIF is written directly (only the changed
+//! rectangle of each frame is stored, which keeps files small); MP4 goes through `ffmpeg` if installed.
+use crate::config::RunConfig;
+use crate::eval::eval_seed;
+use crate::rollout::run_chain;
+use crate::store::{load_policies, StoreError};
+use skillchain_sim::render::{OffscreenRenderer, RenderError};
+use skillchain_sim::SimError;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::io::Write;
+use std::path::Path;
+
+/// What to render.
+#[derive(Debug, Clone)]
+pub struct RenderRequest<'a> {
+    pub task: TaskKind,
+    pub cfg: &'a RunConfig,
+    pub policies_dir: &'a Path,
+    pub seed: u64,
+    pub episodes: usize,
+    pub width: i32,
+    pub height: i32,
+    /// Keep every n-th control step (20 Hz / n frames per second).
+    pub frame_every: usize,
+}
+
+/// Rendering failures.
+#[derive(Debug, thiserror::Error)]
+pub enum AnimationError {
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("cannot write {path}: {message}")]
+    Write { path: String, message: String },
+    #[error("unsupported output '{0}': use .gif, or .mp4 (needs ffmpeg: `apt-get install ffmpeg`)")]
+    Format(String),
+}
+
+/// Something frames can be streamed into.
+trait FrameSink {
+    fn push(&mut self, rgb: &[u8]) -> Result<(), String>;
+    fn finish(self: Box<Self>) -> Result<(), String>;
+}
+
+struct GifSink {
+    encoder: gif::Encoder<std::io::BufWriter<std::fs::File>>,
+    previous: Option<Vec<u8>>,
+    width: usize,
+    height: usize,
+    delay_cs: u16,
+}
+
+impl GifSink {
+    /// The bounding box (x0, y0, x1, y1) of pixels that differ from the previous frame.
+    fn changed_box(&self, rgb: &[u8]) -> Option<(usize, usize, usize, usize)> {
+        let Some(prev) = &self.previous else { return Some((0, 0, self.width, self.height)) };
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                let i = (y * self.width + x) * 3;
+                if rgb[i..i + 3] != prev[i..i + 3] {
+                    (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x + 1), y1.max(y + 1));
+                }
+            }
+        }
+        (x0 != usize::MAX).then_some((x0, y0, x1, y1))
+    }
+}
+
+impl FrameSink for GifSink {
+    fn push(&mut self, rgb: &[u8]) -> Result<(), String> {
+        let (x0, y0, x1, y1) = self.changed_box(rgb).unwrap_or((0, 0, 1, 1));
+        let (w, h) = (x1 - x0, y1 - y0);
+        let mut crop = Vec::with_capacity(w * h * 3);
+        for y in y0..y1 {
+            crop.extend_from_slice(&rgb[(y * self.width + x0) * 3..(y * self.width + x1) * 3]);
+        }
+        let mut frame = gif::Frame::from_rgb_speed(w as u16, h as u16, &crop, 10);
+        (frame.left, frame.top, frame.delay) = (x0 as u16, y0 as u16, self.delay_cs);
+        self.encoder.write_frame(&frame).map_err(|e| e.to_string())?;
+        self.previous = Some(rgb.to_vec());
+        Ok(())
+    }
+
+    fn finish(self: Box<Self>) -> Result<(), String> {
+        let mut writer = self.encoder.into_inner().map_err(|e| e.to_string())?;
+        writer.flush().map_err(|e| e.to_string())
+    }
+}
+
+struct FfmpegSink {
+    child: std::process::Child,
+}
+
+impl FrameSink for FfmpegSink {
+    fn push(&mut self, rgb: &[u8]) -> Result<(), String> {
+        self.child.stdin.as_mut().expect("piped").write_all(rgb).map_err(|e| e.to_string())
+    }
+
+    fn finish(mut self: Box<Self>) -> Result<(), String> {
+        drop(self.child.stdin.take());
+        let status = self.child.wait().map_err(|e| e.to_string())?;
+        if status.success() { Ok(()) } else { Err(format!("ffmpeg exited with {status}")) }
+    }
+}
+
+fn open_sink(path: &Path, width: i32, height: i32, fps: f64) -> Result<Box<dyn FrameSink>, AnimationError> {
+    let write_err = |message: String| AnimationError::Write { path: path.display().to_string(), message };
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("gif") => {
+            let file = std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
+            let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), width as u16, height as u16, &[]).map_err(|e| write_err(e.to_string()))?;
+            encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| write_err(e.to_string()))?;
+            let delay_cs = (100.0 / fps).round() as u16;
+            Ok(Box::new(GifSink { encoder, previous: None, width: width as usize, height: height as usize, delay_cs }))
+        }
+        Some("mp4") => {
+            let child = std::process::Command::new("ffmpeg")
+                .args(["-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", &format!("{width}x{height}")])
+                .args(["-r", &format!("{fps}"), "-i", "-", "-pix_fmt", "yuv420p", "-vcodec", "libx264"])
+                .arg(path)
+                .stdin(std::process::Stdio::piped())
+                .spawn()
+                .map_err(|_| AnimationError::Format(path.display().to_string()))?;
+            Ok(Box::new(FfmpegSink { child }))
+        }
+        _ => Err(AnimationError::Format(path.display().to_string())),
+    }
+}
+
+/// Summary of a rendered animation.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RenderSummary {
+    pub frames: usize,
+    /// Per episode: whether the whole chain succeeded.
+    pub chain_success: Vec<bool>,
+}
+
+/// Number of leading stages that can run: scripted ones, and learned ones whose policy file exists.
+fn trained_prefix(dir: &Path, stages: &[skillchain_tasks::chains::StageConfig]) -> usize {
+    stages
+        .iter()
+        .position(|s| s.skill.is_learned() && !crate::store::stage_dir(dir, &s.name).join(crate::store::POLICY_FILE).exists())
+        .unwrap_or(stages.len())
+}
+
+/// Runs the chain `episodes` times from fresh resets and writes the animation to `out`.
+///
+/// # Errors
+/// Missing OpenGL (with the package to install), missing policies, simulation or write failures.
+pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary, AnimationError> {
+    let all = req.cfg.chains.of(req.task);
+    let available = trained_prefix(req.policies_dir, all);
+    if available == 0 {
+        load_policies(req.policies_dir, req.task, all, all.len(), req.seed)?; // reports the missing policy
+    }
+    if available < all.len() {
+        tracing::warn!(stage = %all[available].name, "no policy for this stage yet: rendering the stages before it");
+    }
+    let stages = &all[..available];
+    let mut policies = load_policies(req.policies_dir, req.task, stages, stages.len(), req.seed)?;
+    let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
+    let mut renderer = OffscreenRenderer::new(env.sim().model(), req.width, req.height, "front")?;
+    let fps = 20.0 / req.frame_every.max(1) as f64;
+    let mut sink = open_sink(out, req.width, req.height, fps)?;
+    let (mut frames, mut chain_success, mut failure) = (0, Vec::new(), None::<String>);
+    for e in 0..req.episodes {
+        env.reset(eval_seed(req.seed, 0, e));
+        let names: Vec<String> = stages.iter().map(|s| s.name.clone()).collect();
+        let outcomes = run_chain(&mut env, stages, &mut policies, stages.len(), req.cfg.training.horizon, &mut |env, k, t| {
+            if t % req.frame_every.max(1) != 0 || failure.is_some() {
+                return;
+            }
+            let caption = format!("{}  episode {}  stage {} ({}/{})  step {}", req.task, e + 1, names[k], k + 1, names.len(), t);
+            let rgb = renderer.render(env.sim_mut().data_mut(), &caption);
+            match sink.push(rgb) {
+                Ok(()) => frames += 1,
+                Err(err) => failure = Some(err),
+            }
+        })?;
+        chain_success.push(outcomes.len() == stages.len() && outcomes.iter().all(|o| o.success));
+    }
+    let write_err = |message: String| AnimationError::Write { path: out.display().to_string(), message };
+    if let Some(message) = failure {
+        return Err(write_err(message));
+    }
+    sink.finish().map_err(write_err)?;
+    Ok(RenderSummary { frames, chain_success })
+}
