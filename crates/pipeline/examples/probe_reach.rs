@@ -25,7 +25,11 @@ fn main() {
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
-            println!("episode {e}: success {} err {:?}", out.success, err);
+            let d = env.sim().data();
+            let m = env.sim().model();
+            let n = d.ffi().ncon as usize;
+            let contacts: Vec<String> = d.contact()[..n].iter().map(|c| format!("{}-{}", m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom1 as usize).unwrap_or("?"), m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom2 as usize).unwrap_or("?"))).collect();
+            println!("episode {e}: success {} err {:?} q {:?} contacts {:?}", out.success, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
         }
     }
 }
