@@ -3,6 +3,6 @@
 # (physics and learning tests are compute-bound; release keeps the suite to a few minutes on 2 cores).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/setup-mujoco.sh"
+"$root/scripts/setup.sh"
 cd "$root"
 cargo test --release --workspace "$@"

@@ -14,7 +14,7 @@ fn rendered_frames_are_not_blank_and_show_motion() {
     sim.set_arm_q(&[0.0, 0.2, 0.0, -2.6, 0.0, 2.9, 0.8]);
     sim.forward();
     let mut renderer = OffscreenRenderer::new(sim.model(), 160, 120, "front")
-        .unwrap_or_else(|e| panic!("{e} (scripts/setup-mujoco.sh installs it)"));
+        .unwrap_or_else(|e| panic!("{e} (scripts/setup.sh installs it)"));
     let first = renderer.render(sim.data_mut(), "step 0").to_vec();
     assert_eq!(first.len(), 160 * 120 * 3);
     assert!(variance(&first) > 100.0, "frame looks blank (variance {})", variance(&first));
