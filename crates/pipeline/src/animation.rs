@@ -4,7 +4,7 @@
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
 use crate::rollout::run_chain;
-use crate::store::{load_policies, StoreError};
+use crate::store::{load_policies, trained_prefix, StoreError};
 use skillchain_sim::render::{OffscreenRenderer, RenderError};
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -138,14 +138,6 @@ pub struct RenderSummary {
     pub frames: usize,
     /// Per episode: whether the whole chain succeeded.
     pub chain_success: Vec<bool>,
-}
-
-/// Number of leading stages that can run: scripted ones, and learned ones whose policy file exists.
-fn trained_prefix(dir: &Path, stages: &[skillchain_tasks::chains::StageConfig]) -> usize {
-    stages
-        .iter()
-        .position(|s| s.skill.is_learned() && !crate::store::stage_dir(dir, &s.name).join(crate::store::POLICY_FILE).exists())
-        .unwrap_or(stages.len())
 }
 
 /// Runs the chain `episodes` times from fresh resets and writes the animation to `out`.

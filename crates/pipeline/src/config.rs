@@ -18,6 +18,17 @@ pub struct TrainingConfig {
     pub terminate_on_success: bool,
     /// Energy weight of r_e = w * sum |F_i| (Eq. 9: -0.00003).
     pub energy_weight: f64,
+    /// Reward added on the step a stage's success criterion first holds (default 0 = the paper's rewards).
+    /// The paper's quadratic rewards are nearly flat within a few cm of the target (a 1 cm error costs
+    /// ~1e-4 per step), so precision inside the success box earns SAC almost nothing; a bonus at the
+    /// (terminating) success step makes the box itself the goal.
+    pub success_bonus: f64,
+    /// Truncate an episode as soon as a loose object (cube, nut) leaves the table: it can no longer
+    /// succeed, and its quadratic distance cost would grow without bound (default true).
+    pub truncate_object_off_table: bool,
+    /// How far below the table top an object may be and still count as on it, m (default 0.05: more than
+    /// any contact penetration, less than any fall).
+    pub off_table_slack: f64,
     /// Start states kept per stage (default 200).
     pub start_pool_size: usize,
     /// Fresh attempts allowed per requested start state before giving up (default 20).
@@ -39,6 +50,9 @@ impl Default for TrainingConfig {
             horizon: 300,
             terminate_on_success: true,
             energy_weight: -0.00003,
+            success_bonus: 0.0,
+            truncate_object_off_table: true,
+            off_table_slack: 0.05,
             start_pool_size: 200,
             start_pool_max_attempts_per_state: 20,
             start_pool_refresh_episodes: 0,
@@ -151,6 +165,12 @@ impl RunConfig {
         }
         if t.checkpoint_every_episodes == 0 || t.early_stop_window == 0 {
             return Err(invalid("training.checkpoint_every_episodes", "intervals must be at least 1"));
+        }
+        if !(t.off_table_slack.is_finite() && t.off_table_slack >= 0.0) {
+            return Err(invalid("training.off_table_slack", "must be finite and >= 0"));
+        }
+        if !t.success_bonus.is_finite() || t.success_bonus < 0.0 {
+            return Err(invalid("training.success_bonus", "must be finite and >= 0"));
         }
         if !t.energy_weight.is_finite() || t.energy_weight > 0.0 {
             return Err(invalid("training.energy_weight", "must be finite and <= 0 (a cost)"));

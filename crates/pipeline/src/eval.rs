@@ -7,7 +7,7 @@
 //! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
 use crate::config::RunConfig;
 use crate::rollout::run_chain;
-use crate::store::{load_policies, StoreError};
+use crate::store::{load_policies, trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -36,6 +36,9 @@ pub struct Rates {
 pub struct StageRates {
     pub name: String,
     pub kind: &'static str,
+    /// False when the directory has no policy for this stage (or an earlier one): it was not run, and the
+    /// full chain cannot succeed.
+    pub trained: bool,
     pub trials: Vec<f64>,
     pub mean: f64,
     /// Episodes per trial that reached this stage (its sample size).
@@ -82,11 +85,17 @@ fn mean(v: &[f64]) -> f64 {
 /// Missing or corrupt policies, simulation failures.
 pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Result<EvalReport, EvalError> {
     let stages = req.cfg.chains.of(req.task);
-    let n = stages.len();
+    let n = trained_prefix(req.policies_dir, stages);
+    if n == 0 {
+        load_policies(req.policies_dir, req.task, stages, stages.len(), req.seed)?; // names the missing policy
+    }
+    if n < stages.len() {
+        tracing::warn!(stage = %stages[n].name, dir = %req.policies_dir.display(), "no policy for this stage: evaluating the stages before it; the full chain cannot succeed");
+    }
     let mut policies = load_policies(req.policies_dir, req.task, stages, n, req.seed)?;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
-    let mut attempts = vec![vec![0u64; req.trials]; n];
-    let mut successes = vec![vec![0u64; req.trials]; n];
+    let mut attempts = vec![vec![0u64; req.trials]; stages.len()];
+    let mut successes = vec![vec![0u64; req.trials]; stages.len()];
     let mut chain = vec![0u64; req.trials];
     let mut unstable = 0;
     for trial in 0..req.trials {
@@ -98,7 +107,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
                 successes[k][trial] += u64::from(o.success);
                 unstable += u64::from(o.unstable);
             }
-            chain[trial] += u64::from(outcomes.len() == n && outcomes.iter().all(|o| o.success));
+            chain[trial] += u64::from(n == stages.len() && outcomes.len() == n && outcomes.iter().all(|o| o.success));
             progress(trial * req.episodes + e + 1);
         }
     }
@@ -108,7 +117,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         .enumerate()
         .map(|(k, s)| {
             let trials: Vec<f64> = (0..req.trials).map(|t| rate(successes[k][t], attempts[k][t])).collect();
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), mean: mean(&trials), trials, attempts: attempts[k].clone() }
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts: attempts[k].clone() }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
@@ -146,7 +155,13 @@ impl EvalReport {
             line
         };
         for s in &self.stages {
-            out.push_str(&row(&s.name, s.kind, &s.trials, s.mean));
+            if s.trained && s.attempts.iter().all(|&a| a == 0) {
+                out.push_str(&format!("{:<14}{:<10}never reached (every earlier stage failed)\n", s.name, s.kind));
+            } else if s.trained {
+                out.push_str(&row(&s.name, s.kind, &s.trials, s.mean));
+            } else {
+                out.push_str(&format!("{:<14}{:<10}not trained (no policy in the directory)\n", s.name, s.kind));
+            }
         }
         out.push_str(&row("full chain", "", &self.chain.trials, self.chain.mean));
         out

@@ -1,6 +1,7 @@
 //! A learned stage as an RL environment: start states from the pool (or fresh resets for the first stage),
 //! the stage's task-specific reward plus the energy term, success as a true termination, the horizon and
 //! physics blow-ups as truncations.
+use crate::config::TrainingConfig;
 use crate::rollout::gripper_channel;
 use crate::start_states::StartPool;
 use rand::{Rng, SeedableRng};
@@ -18,6 +19,8 @@ pub struct EpisodeFacts {
     pub success: bool,
     /// The episode was cut by a physics blow-up.
     pub unstable: bool,
+    /// The episode was cut because an object left the table.
+    pub object_lost: bool,
 }
 
 /// One learned stage wrapped as an [`Env`].
@@ -28,6 +31,9 @@ pub struct StageEnv {
     horizon: usize,
     terminate_on_success: bool,
     energy_weight: f64,
+    success_bonus: f64,
+    truncate_object_off_table: bool,
+    off_table_slack: f64,
     t: usize,
     obs: Vec<f32>,
     action: Vec<f64>,
@@ -40,10 +46,12 @@ pub struct StageEnv {
 
 impl StageEnv {
     /// Wraps `env` for `stage`. An empty pool means fresh randomised resets.
-    pub fn new(env: TaskEnv, stage: StageConfig, pool: StartPool, horizon: usize, terminate_on_success: bool, energy_weight: f64) -> Self {
+    pub fn new(env: TaskEnv, stage: StageConfig, pool: StartPool, training: &TrainingConfig) -> Self {
         let obs = Vec::with_capacity(env.task().obs_dim());
         Self {
-            env, stage, pool, horizon, terminate_on_success, energy_weight, t: 0, obs, action: vec![0.0; 8],
+            env, stage, pool, horizon: training.horizon, terminate_on_success: training.terminate_on_success,
+            energy_weight: training.energy_weight, success_bonus: training.success_bonus,
+            truncate_object_off_table: training.truncate_object_off_table, off_table_slack: training.off_table_slack, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
         }
     }
@@ -104,7 +112,7 @@ impl Env for StageEnv {
             Err(SimError::Unstable { time, reason }) => {
                 tracing::warn!(stage = %self.stage.name, time, %reason, "physics blow-up: episode truncated");
                 self.unstable_episodes += 1;
-                self.current = EpisodeFacts { success: false, unstable: true };
+                self.current = EpisodeFacts { success: false, unstable: true, object_lost: false };
                 self.end_episode();
                 return Ok(StepResult { obs: self.obs.clone(), reward: 0.0, terminated: false, truncated: true });
             }
@@ -112,11 +120,13 @@ impl Env for StageEnv {
         }
         let q = self.env.quantities();
         let (task_reward, success) = evaluate(&self.stage.skill, &q).expect("skill validated against the scene");
-        let reward = task_reward + energy_reward(self.energy_weight, &q);
+        let bonus = if success && !self.current.success { self.success_bonus } else { 0.0 };
+        let reward = task_reward + energy_reward(self.energy_weight, &q) + bonus;
         self.env.observe_into(&q, &mut self.obs);
         self.current.success = success;
+        self.current.object_lost = self.truncate_object_off_table && self.env.object_off_table(self.off_table_slack);
         let terminated = success && self.terminate_on_success;
-        let truncated = !terminated && self.t >= self.horizon;
+        let truncated = !terminated && (self.t >= self.horizon || self.current.object_lost);
         if terminated || truncated {
             self.end_episode();
         }

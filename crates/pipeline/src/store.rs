@@ -121,3 +121,11 @@ pub fn load_policies(dir: &Path, task: TaskKind, stages: &[StageConfig], end: us
     }
     Ok(out)
 }
+
+/// Number of leading stages that can run: scripted ones, and learned ones whose policy file exists in `dir`.
+pub fn trained_prefix(dir: &Path, stages: &[StageConfig]) -> usize {
+    stages
+        .iter()
+        .position(|s| s.skill.is_learned() && !stage_dir(dir, &s.name).join(POLICY_FILE).exists())
+        .unwrap_or(stages.len())
+}

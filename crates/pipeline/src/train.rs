@@ -83,7 +83,7 @@ fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize
     let pool = build_pool(&mut env, stages, &mut policies, req.stage_index, t.start_pool_size, t.start_pool_max_attempts_per_state, t.horizon, seed)?;
     let (size, attempts) = (pool.states.len(), pool.attempts);
     tracing::info!(stage = %stage.name, pool = size, attempts, "start-state pool ready");
-    let senv = StageEnv::new(env, stage.clone(), pool, t.horizon, t.terminate_on_success, t.energy_weight);
+    let senv = StageEnv::new(env, stage.clone(), pool, t);
     Ok((senv, size, attempts))
 }
 

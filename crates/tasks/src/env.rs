@@ -133,6 +133,20 @@ impl TaskEnv {
         out
     }
 
+    /// True when a loose object has left the table (knocked off, or launched by a collision): the episode
+    /// can no longer succeed. `slack` is how far below the table top still counts as on it (m).
+    pub fn object_off_table(&self, slack: f64) -> bool {
+        let pos = |b: &FreeBody| {
+            let q = &self.sim.data().qpos()[b.qpos..b.qpos + 3];
+            [q[0], q[1], q[2]]
+        };
+        match &self.objects {
+            ObjectHandles::Door(_) => false,
+            ObjectHandles::Stack(h) => h.table.excludes(&pos(&h.cube_a), slack) || h.table.excludes(&pos(&h.cube_b), slack),
+            ObjectHandles::Nut(h) => h.table.excludes(&pos(&h.nut), slack),
+        }
+    }
+
     /// Full state snapshot.
     pub fn snapshot(&self) -> SimState {
         self.sim.snapshot()

@@ -42,6 +42,29 @@ pub struct StackHandles {
     /// Half edge of cube A and of cube B, m.
     pub half_a: f64,
     pub half_b: f64,
+    /// The table top: (centre x, centre y, half x, half y, top z), read from the `table` geom.
+    pub table: TableTop,
+}
+
+/// Extent of the table top the objects rest on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableTop {
+    pub center: [f64; 2],
+    pub half: [f64; 2],
+    pub top_z: f64,
+}
+
+impl TableTop {
+    /// True when `p` is not above the table (beyond its edge, or below its top by more than `slack`).
+    pub fn excludes(&self, p: &[f64; 3], slack: f64) -> bool {
+        (p[0] - self.center[0]).abs() > self.half[0] || (p[1] - self.center[1]).abs() > self.half[1] || p[2] < self.top_z - slack
+    }
+}
+
+fn table_top(model: &MjModel) -> Result<TableTop, SimError> {
+    let g = lookup(model, MjtObjBase::mjOBJ_GEOM, "geom", "table")?;
+    let (pos, size) = (model.geom_pos()[g], model.geom_size()[g]);
+    Ok(TableTop { center: [pos[0], pos[1]], half: [size[0], size[1]], top_z: pos[2] + size[2] })
 }
 
 /// Nut-assembly scene handles.
@@ -54,6 +77,8 @@ pub struct NutHandles {
     pub peg_pos: [f64; 3],
     /// Half thickness of the nut, m.
     pub half_thickness: f64,
+    /// The table top.
+    pub table: TableTop,
 }
 
 /// The handles of whichever task the scene is.
@@ -90,14 +115,14 @@ impl ObjectHandles {
             TaskKind::Stack => {
                 let (a, b) = (free_body(model, "cube_a", "cube_a_joint")?, free_body(model, "cube_b", "cube_b_joint")?);
                 let half = |fb: &FreeBody| model.geom_size()[fb.geoms[0]][2];
-                ObjectHandles::Stack(StackHandles { half_a: half(&a), half_b: half(&b), cube_a: a, cube_b: b })
+                ObjectHandles::Stack(StackHandles { half_a: half(&a), half_b: half(&b), cube_a: a, cube_b: b, table: table_top(model)? })
             }
             TaskKind::NutSquare | TaskKind::NutRound => {
                 let nut = free_body(model, "nut", "nut_joint")?;
                 let peg = body_id(model, if task == TaskKind::NutSquare { "peg_square" } else { "peg_round" })?;
                 let half_thickness = model.geom_size()[nut.geoms[0]][2];
                 let handle_site = site_id(model, "nut_handle")?;
-                ObjectHandles::Nut(NutHandles { nut, handle_site, peg_pos: model.body_pos()[peg], half_thickness })
+                ObjectHandles::Nut(NutHandles { nut, handle_site, peg_pos: model.body_pos()[peg], half_thickness, table: table_top(model)? })
             }
         })
     }
