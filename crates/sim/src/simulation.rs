@@ -17,6 +17,8 @@ pub struct Simulation {
     controller: TorqueController,
     substeps: usize,
     warnings_seen: i32,
+    /// When set, the controls of every substep are appended here (benchmarks replay them exactly).
+    ctrl_trace: Option<Vec<f64>>,
 }
 
 impl Simulation {
@@ -33,7 +35,7 @@ impl Simulation {
         let model = Box::new(compile_scene(scene_file, files)?);
         let handles = PandaHandles::resolve(&model)?;
         let data = MjData::new(model);
-        Ok(Self { data, handles, controller: TorqueController::new(controller), substeps, warnings_seen: 0 })
+        Ok(Self { data, handles, controller: TorqueController::new(controller), substeps, warnings_seen: 0, ctrl_trace: None })
     }
 
     /// The compiled model.
@@ -103,6 +105,9 @@ impl Simulation {
             let ctrl = self.data.ctrl_mut();
             for (&id, v) in ids.zip(values) {
                 ctrl[id] = v;
+            }
+            if let Some(trace) = &mut self.ctrl_trace {
+                trace.extend_from_slice(self.data.ctrl());
             }
             self.data.step2();
         }
@@ -233,9 +238,16 @@ impl Simulation {
         lookup(self.model(), MjtObjBase::mjOBJ_GEOM, "geom", name)
     }
 
-    /// Raw physics throughput reference: replays recorded per-substep `ctrl` vectors with plain `mj_step`.
-    pub fn replay_raw(&mut self, ctrl_trace: &[Vec<f64>]) {
-        for ctrl in ctrl_trace {
+    /// Starts (or stops, returning what was recorded) recording every substep's controls.
+    pub fn record_ctrl(&mut self, on: bool) -> Option<Vec<f64>> {
+        std::mem::replace(&mut self.ctrl_trace, on.then(Vec::new))
+    }
+
+    /// Raw physics throughput reference: replays recorded controls (nu values per substep, as produced by
+    /// [`Simulation::record_ctrl`]) with plain `mj_step`, one call per substep.
+    pub fn replay_raw(&mut self, ctrl_trace: &[f64]) {
+        let nu = self.data.ctrl().len();
+        for ctrl in ctrl_trace.chunks_exact(nu) {
             self.data.ctrl_mut().copy_from_slice(ctrl);
             self.data.step();
         }

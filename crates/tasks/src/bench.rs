@@ -21,8 +21,12 @@ pub struct EnvBench {
     pub overhead_ratio: f64,
 }
 
-/// Runs `steps` random-action env steps (one episode, no resets), recording the controls actually applied,
-/// then replays those controls through plain `mj_step` from the same snapshot.
+/// Alternating rounds of each measurement; the best round of each counts (robust to a busy machine).
+const ROUNDS: usize = 3;
+
+/// Runs `steps` random-action env steps (one episode, no resets) from a seeded reset, recording every
+/// substep's controls, then replays exactly those controls through plain `mj_step` from the same snapshot,
+/// so both follow the same trajectory. Alternates the two [`ROUNDS`] times and keeps the best of each.
 ///
 /// # Errors
 /// Physics failures.
@@ -34,21 +38,24 @@ pub fn bench_env(task: TaskKind, steps: usize, seed: u64) -> Result<EnvBench, Si
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
     let actions: Vec<[f64; 8]> = (0..steps).map(|_| std::array::from_fn(|_| rng.gen_range(-1.0..=1.0))).collect();
     let mut obs = Vec::with_capacity(task.obs_dim());
-    let mut ctrl_trace = Vec::with_capacity(steps);
-    let t0 = Instant::now();
-    for a in &actions {
-        env.step(a)?;
-        env.observe_into(&env.quantities(), &mut obs);
-        ctrl_trace.push(env.sim().data().ctrl().to_vec());
+    let (mut env_time, mut raw_time) = (f64::MAX, f64::MAX);
+    for _ in 0..ROUNDS {
+        env.restore(&start)?;
+        env.sim_mut().record_ctrl(true);
+        let t0 = Instant::now();
+        for a in &actions {
+            env.step(a)?;
+            env.observe_into(&env.quantities(), &mut obs);
+        }
+        env_time = env_time.min(t0.elapsed().as_secs_f64());
+        let trace = env.sim_mut().record_ctrl(false).unwrap_or_default();
+        env.restore(&start)?;
+        let t1 = Instant::now();
+        env.sim_mut().replay_raw(&trace);
+        raw_time = raw_time.min(t1.elapsed().as_secs_f64());
     }
-    let env_time = t0.elapsed().as_secs_f64();
-    let raw: Vec<Vec<f64>> = ctrl_trace.iter().flat_map(|c| std::iter::repeat_n(c.clone(), substeps)).collect();
-    env.restore(&start)?;
-    let t1 = Instant::now();
-    env.sim_mut().replay_raw(&raw);
-    let raw_time = t1.elapsed().as_secs_f64();
     let env_steps_per_s = steps as f64 / env_time;
-    let physics_steps_per_s = raw.len() as f64 / raw_time;
+    let physics_steps_per_s = (steps * substeps) as f64 / raw_time;
     Ok(EnvBench {
         task: task.name().into(),
         env_steps_per_s,

@@ -169,3 +169,22 @@ fn nuts_dropped_beside_their_peg_do_not_seat() {
         assert!(!seated, "{task}: nut seated from an off-peg drop ({nut:?})");
     }
 }
+
+#[test]
+fn raw_replay_of_recorded_controls_follows_the_same_trajectory() {
+    // The env benchmark's reference replays the recorded controls with plain mj_step; it must reproduce the
+    // env's own trajectory exactly for the comparison to be fair.
+    let mut env = env(TaskKind::Stack);
+    let start = env.snapshot();
+    env.sim_mut().record_ctrl(true);
+    for t in 0..20 {
+        let a: Vec<f64> = (0..8).map(|j| ((t * 8 + j) as f64 * 0.61).cos()).collect();
+        env.step(&a).unwrap();
+    }
+    let trace = env.sim_mut().record_ctrl(false).unwrap();
+    assert_eq!(trace.len(), 20 * 25 * env.sim().data().ctrl().len());
+    let after_env = env.sim().data().qpos().to_vec();
+    env.restore(&start).unwrap();
+    env.sim_mut().replay_raw(&trace);
+    assert_eq!(env.sim().data().qpos(), &after_env[..]);
+}
