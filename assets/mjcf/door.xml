@@ -15,16 +15,16 @@
     <body name="door_root" mocap="true" pos="-0.19 -0.37 0.905">
       <geom name="hinge_post" class="world" type="cylinder" pos="-0.28 0 -0.35" size="0.02 0.555" rgba="0.45 0.3 0.2 1"/>
       <geom name="latch_post" class="world" type="box" pos="0.259 -0.02 -0.35" size="0.031 0.0115 0.555" rgba="0.45 0.3 0.2 1"/>
-      <geom name="strike" class="world" type="box" pos="0.259 0.0235 0" size="0.031 0.0115 0.2" rgba="0.45 0.3 0.2 1"/>
+      <geom name="strike" class="world" type="box" pos="0.259 0.0235 0.075" size="0.031 0.0115 0.275" rgba="0.45 0.3 0.2 1"/>
       <body name="door" pos="-0.255 0 0">
         <joint name="hinge" type="hinge" axis="0 0 1" range="0 1.5708" damping="1" frictionloss="0.2" armature="0.01"/>
         <geom name="panel" class="world" type="box" pos="0.255 0 0" size="0.22 0.02 0.2" density="500" rgba="0.8 0.65 0.45 1"/>
         <site name="door_center" pos="0.255 0 0" size="0.005" group="2"/>
         <body name="latch" pos="0.43 0 0.17">
           <inertial pos="-0.03 0.07 0" mass="0.2" diaginertia="0.0006 0.0002 0.0006"/>
-          <!-- positive angle turns the lever end down; the spring (0.5 N.m/rad) returns it to 0 -->
+          <!-- positive angle turns the lever end down; the spring (0.5 N.m/rad, damping 0.2) returns it to 0 -->
           <joint name="latch" type="hinge" axis="0 -1 0" range="0 1.5708" stiffness="0.5" springref="0"
-                 damping="0.05" frictionloss="0.05" armature="0.001"/>
+                 damping="0.2" frictionloss="0.05" armature="0.001"/>
           <geom name="handle_base" class="world" type="cylinder" fromto="0 0.02 0 0 0.15 0" size="0.016" rgba="0.75 0.75 0.78 1"/>
           <geom name="lever" class="world" type="box" pos="-0.065 0.135 0" size="0.065 0.012 0.016" rgba="0.75 0.75 0.78 1" condim="4"/>
           <geom name="bolt" class="world" type="box" pos="0.07 0 0" size="0.04 0.008 0.008" rgba="0.6 0.6 0.6 1"/>

@@ -115,7 +115,7 @@ fn latched_door_does_not_open_and_turned_handle_unlocks_it() {
     pull_door(&mut env, 5.0, 0.0, 40);
     let (hinge, _) = door_angles(&env);
     assert!(hinge < 3f64.to_radians(), "latched door opened to {hinge} rad");
-    // 2.5 N.m beats the 1 N.m/rad latch spring: the handle turns to its stop (pi/2), past the unlock angle.
+    // 2.5 N.m beats the 0.5 N.m/rad latch spring: the handle turns to its stop (pi/2), past the unlock angle.
     pull_door(&mut env, 0.0, 2.5, 20);
     let (_, latch) = door_angles(&env);
     assert!(latch > 5.0 * PI / 12.0 - 0.05, "handle only reached {latch}");
@@ -128,8 +128,10 @@ fn latched_door_does_not_open_and_turned_handle_unlocks_it() {
 fn handle_turned_below_the_unlock_angle_keeps_the_door_shut() {
     let mut env = env(TaskKind::Door);
     let ObjectHandles::Door(h) = env.objects().clone() else { panic!() };
-    // A torque that holds the spring at about 0.8 rad: short of the ~1.15 rad unlock angle.
-    pull_door(&mut env, 5.0, 0.8, 60);
+    // 0.4 N.m holds the 0.5 N.m/rad latch spring at about 0.8 rad: short of the ~1.15 rad unlock angle.
+    // Let the handle settle first (a sudden torque makes it overshoot past the unlock angle), then pull.
+    pull_door(&mut env, 0.0, 0.4, 40);
+    pull_door(&mut env, 5.0, 0.4, 60);
     let (hinge, latch) = door_angles(&env);
     assert!(latch > 0.5 && latch < 1.0, "latch at {latch}");
     assert!(hinge < 3f64.to_radians(), "door opened to {hinge} with handle at {latch}");
