@@ -39,6 +39,12 @@ pub struct DoorPlacement {
     pub dy: Range,
     /// Yaw about world z, rad (default [-0.25, 0]: robosuite's 0.25 rad spread).
     pub yaw: Range,
+    /// Arm start pose for this task, rad (replaces `env.init_qpos`; noise is still added). Default: the
+    /// grip site 12 cm in front of the handle with the gripper pointing at the door and its fingers one
+    /// above the other (found by IK on our model). From robosuite's pose, whose gripper points down, a
+    /// top-down grasp of a lever parallel to the panel puts the 20 cm-wide hand into the panel, and the
+    /// straight path to the handle runs a finger into the lever.
+    pub init_qpos: Option<[f64; 7]>,
 }
 
 /// Cube placement on the table (robosuite Stack ranges).
@@ -88,7 +94,12 @@ impl Default for EnvConfig {
 
 impl Default for DoorPlacement {
     fn default() -> Self {
-        Self { dx: [-0.01, 0.01], dy: [-0.01, 0.01], yaw: [-0.25, 0.0] }
+        Self {
+            dx: [-0.01, 0.01],
+            dy: [-0.01, 0.01],
+            yaw: [-0.25, 0.0],
+            init_qpos: Some([0.599, 0.5, -0.377, -2.33, -1.262, 1.643, -1.163]),
+        }
     }
 }
 
@@ -137,6 +148,7 @@ impl EnvConfig {
         check_range(self.door.dx, "env.door.dx")?;
         check_range(self.door.dy, "env.door.dy")?;
         check_range(self.door.yaw, "env.door.yaw")?;
+        check(self.door.init_qpos.is_none_or(|q| q.iter().all(|v| v.is_finite())), "env.door.init_qpos", "must be finite")?;
         check_range(self.stack.xy, "env.stack.xy")?;
         check_range(self.stack.yaw, "env.stack.yaw")?;
         let span = self.stack.xy[1] - self.stack.xy[0];

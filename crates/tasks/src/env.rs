@@ -62,7 +62,11 @@ impl TaskEnv {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         self.sim.reset_data();
         let noise = Normal::new(0.0, self.config.init_noise_std.max(0.0)).expect("validated std");
-        let q: [f64; 7] = std::array::from_fn(|i| self.config.init_qpos[i] + noise.sample(&mut rng));
+        let nominal = match self.task {
+            TaskKind::Door => self.config.door.init_qpos.unwrap_or(self.config.init_qpos),
+            _ => self.config.init_qpos,
+        };
+        let q: [f64; 7] = std::array::from_fn(|i| nominal[i] + noise.sample(&mut rng));
         self.sim.set_arm_q(&q);
         self.sim.set_gripper(self.config.init_finger_opening);
         self.place_objects(&mut rng);

@@ -1,0 +1,27 @@
+//! The policies we ship under policies/<task>/ load and score above a modest floor on a handful of
+//! episodes (a fast regression check; the full 4 x 500 evaluation is in RESULTS.md).
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
+
+/// (task, stage, floor on its success rate over the smoke episodes).
+const FLOORS: &[(&str, &str, f64)] = &[("door", "reach", 0.3)];
+
+#[test]
+fn shipped_policies_load_and_score_above_a_floor() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
+    for &(task, stage, floor) in FLOORS {
+        let dir = root.join(task);
+        assert!(dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
+        let out = Command::new(BIN)
+            .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let stages = report["stages"].as_array().unwrap();
+        let s = stages.iter().find(|s| s["name"] == stage).unwrap();
+        let rate = s["mean"].as_f64().unwrap();
+        assert!(rate >= floor, "{task}/{stage}: {rate} < floor {floor}");
+    }
+}
