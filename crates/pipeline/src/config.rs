@@ -23,9 +23,14 @@ pub struct TrainingConfig {
     /// ~1e-4 per step), so precision inside the success box earns SAC almost nothing; a bonus at the
     /// (terminating) success step makes the box itself the goal.
     pub success_bonus: f64,
-    /// Truncate an episode as soon as a loose object (cube, nut) leaves the table: it can no longer
-    /// succeed, and its quadratic distance cost would grow without bound (default true).
-    pub truncate_object_off_table: bool,
+    /// End an episode as soon as a loose object (cube, nut) leaves the table: it can no longer succeed, and
+    /// its quadratic distance cost would grow without bound (a launched cube once cost -15 000 in one
+    /// episode). The end is a true termination carrying `object_lost_penalty` (default true).
+    pub end_when_object_off_table: bool,
+    /// Reward of the step that loses the object (default -10, about 100 steps of a typical approach cost):
+    /// a termination without it would be a reward for knocking the object away, since every other step
+    /// costs; a truncation would bootstrap from states the critic never sees continued.
+    pub object_lost_penalty: f64,
     /// How far below the table top an object may be and still count as on it, m (default 0.05: more than
     /// any contact penetration, less than any fall).
     pub off_table_slack: f64,
@@ -51,7 +56,8 @@ impl Default for TrainingConfig {
             terminate_on_success: true,
             energy_weight: -0.00003,
             success_bonus: 0.0,
-            truncate_object_off_table: true,
+            end_when_object_off_table: true,
+            object_lost_penalty: -10.0,
             off_table_slack: 0.05,
             start_pool_size: 200,
             start_pool_max_attempts_per_state: 20,
@@ -168,6 +174,9 @@ impl RunConfig {
         }
         if !(t.off_table_slack.is_finite() && t.off_table_slack >= 0.0) {
             return Err(invalid("training.off_table_slack", "must be finite and >= 0"));
+        }
+        if !t.object_lost_penalty.is_finite() || t.object_lost_penalty > 0.0 {
+            return Err(invalid("training.object_lost_penalty", "must be finite and <= 0"));
         }
         if !t.success_bonus.is_finite() || t.success_bonus < 0.0 {
             return Err(invalid("training.success_bonus", "must be finite and >= 0"));

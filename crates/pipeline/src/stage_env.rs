@@ -32,7 +32,8 @@ pub struct StageEnv {
     terminate_on_success: bool,
     energy_weight: f64,
     success_bonus: f64,
-    truncate_object_off_table: bool,
+    end_when_object_off_table: bool,
+    object_lost_penalty: f64,
     off_table_slack: f64,
     t: usize,
     obs: Vec<f32>,
@@ -51,7 +52,8 @@ impl StageEnv {
         Self {
             env, stage, pool, horizon: training.horizon, terminate_on_success: training.terminate_on_success,
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
-            truncate_object_off_table: training.truncate_object_off_table, off_table_slack: training.off_table_slack, t: 0, obs, action: vec![0.0; 8],
+            end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
+            off_table_slack: training.off_table_slack, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
         }
     }
@@ -121,12 +123,14 @@ impl Env for StageEnv {
         let q = self.env.quantities();
         let (task_reward, success) = evaluate(&self.stage.skill, &q).expect("skill validated against the scene");
         let bonus = if success && !self.current.success { self.success_bonus } else { 0.0 };
-        let reward = task_reward + energy_reward(self.energy_weight, &q) + bonus;
+        let lost = self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack);
+        let penalty = if lost { self.object_lost_penalty } else { 0.0 };
+        let reward = task_reward + energy_reward(self.energy_weight, &q) + bonus + penalty;
         self.env.observe_into(&q, &mut self.obs);
-        self.current.success = success;
-        self.current.object_lost = self.truncate_object_off_table && self.env.object_off_table(self.off_table_slack);
-        let terminated = success && self.terminate_on_success;
-        let truncated = !terminated && (self.t >= self.horizon || self.current.object_lost);
+        self.current.success = success && !lost;
+        self.current.object_lost = lost;
+        let terminated = lost || (success && self.terminate_on_success);
+        let truncated = !terminated && self.t >= self.horizon;
         if terminated || truncated {
             self.end_episode();
         }
