@@ -4,15 +4,16 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// (task, stage, floor on its success rate over the smoke episodes).
-const FLOORS: &[(&str, &str, f64)] = &[("door", "reach", 0.3)];
+/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain. Floors are
+/// modest (RESULTS.md has the full evaluation: door chain 97.65 %).
+const FLOORS: &[(&str, &str, f64)] = &[("door", "reach", 0.8), ("door", "pull", 0.8), ("door", "chain", 0.7)];
 
 #[test]
 fn shipped_policies_load_and_score_above_a_floor() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
-        assert!(dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
+        assert!(stage == "chain" || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         let out = Command::new(BIN)
             .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])
             .output()
@@ -20,8 +21,11 @@ fn shipped_policies_load_and_score_above_a_floor() {
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let stages = report["stages"].as_array().unwrap();
-        let s = stages.iter().find(|s| s["name"] == stage).unwrap();
-        let rate = s["mean"].as_f64().unwrap();
+        let rate = if stage == "chain" {
+            report["chain"]["mean"].as_f64().unwrap()
+        } else {
+            stages.iter().find(|s| s["name"] == stage).unwrap()["mean"].as_f64().unwrap()
+        };
         assert!(rate >= floor, "{task}/{stage}: {rate} < floor {floor}");
     }
 }

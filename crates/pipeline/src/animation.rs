@@ -1,6 +1,7 @@
 //! Rendered rollouts: run a task's chain with the trained policies and write an animation from the scene's
-//! fixed `front` camera, captioned with the stage and step. GIF is written directly (only the changed
-//! rectangle of each frame is stored, which keeps files small); MP4 goes through `ffmpeg` if installed.
+//! fixed `front` camera, captioned with the stage and step. GIF is written directly (one global palette, and
+//! per frame only the changed rectangle with its unchanged pixels transparent, which keeps files small);
+//! MP4 goes through `ffmpeg` if installed.
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
 use crate::rollout::run_chain;
@@ -46,9 +47,18 @@ trait FrameSink {
     fn finish(self: Box<Self>) -> Result<(), String>;
 }
 
+/// Palette entries used for colours; the last index marks "unchanged since the previous frame".
+const GIF_COLORS: usize = 255;
+const TRANSPARENT: u8 = 255;
+
+/// Streams frames as GIF with one global palette (NeuQuant over the first frame) and, after the first frame,
+/// only the rectangle that changed, its unchanged pixels transparent: small files for a mostly static scene.
 struct GifSink {
-    encoder: gif::Encoder<std::io::BufWriter<std::fs::File>>,
-    previous: Option<Vec<u8>>,
+    /// Created with the first frame, whose NeuQuant palette becomes the file's global palette.
+    encoder: Option<gif::Encoder<std::io::BufWriter<std::fs::File>>>,
+    file: Option<std::fs::File>,
+    palette: Option<color_quant::NeuQuant>,
+    previous: Vec<u8>,
     width: usize,
     height: usize,
     delay_cs: u16,
@@ -57,37 +67,65 @@ struct GifSink {
 impl GifSink {
     /// The bounding box (x0, y0, x1, y1) of pixels that differ from the previous frame.
     fn changed_box(&self, rgb: &[u8]) -> Option<(usize, usize, usize, usize)> {
-        let Some(prev) = &self.previous else { return Some((0, 0, self.width, self.height)) };
+        if self.previous.is_empty() {
+            return Some((0, 0, self.width, self.height));
+        }
         let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
         for y in 0..self.height {
             for x in 0..self.width {
                 let i = (y * self.width + x) * 3;
-                if rgb[i..i + 3] != prev[i..i + 3] {
+                if rgb[i..i + 3] != self.previous[i..i + 3] {
                     (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x + 1), y1.max(y + 1));
                 }
             }
         }
         (x0 != usize::MAX).then_some((x0, y0, x1, y1))
     }
+
+    fn palette_for(&mut self, rgb: &[u8]) -> &color_quant::NeuQuant {
+        self.palette.get_or_insert_with(|| {
+            let rgba: Vec<u8> = rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+            color_quant::NeuQuant::new(10, GIF_COLORS, &rgba)
+        })
+    }
 }
 
 impl FrameSink for GifSink {
     fn push(&mut self, rgb: &[u8]) -> Result<(), String> {
+        let first = self.previous.is_empty();
         let (x0, y0, x1, y1) = self.changed_box(rgb).unwrap_or((0, 0, 1, 1));
-        let (w, h) = (x1 - x0, y1 - y0);
-        let mut crop = Vec::with_capacity(w * h * 3);
+        let (w, width) = (x1 - x0, self.width);
+        let previous = std::mem::take(&mut self.previous);
+        let quant = self.palette_for(rgb);
+        let mut indices = Vec::with_capacity(w * (y1 - y0));
         for y in y0..y1 {
-            crop.extend_from_slice(&rgb[(y * self.width + x0) * 3..(y * self.width + x1) * 3]);
+            for x in x0..x1 {
+                let i = (y * width + x) * 3;
+                let p = &rgb[i..i + 3];
+                let same = !first && previous[i..i + 3] == *p;
+                indices.push(if same { TRANSPARENT } else { quant.index_of(&[p[0], p[1], p[2], 255]) as u8 });
+            }
         }
-        let mut frame = gif::Frame::from_rgb_speed(w as u16, h as u16, &crop, 10);
-        (frame.left, frame.top, frame.delay) = (x0 as u16, y0 as u16, self.delay_cs);
-        self.encoder.write_frame(&frame).map_err(|e| e.to_string())?;
-        self.previous = Some(rgb.to_vec());
+        let mut palette = quant.color_map_rgb();
+        palette.resize(3 * (GIF_COLORS + 1), 0);
+        if let Some(file) = self.file.take() {
+            let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), width as u16, self.height as u16, &palette).map_err(|e| e.to_string())?;
+            encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+            self.encoder = Some(encoder);
+        }
+        let frame = gif::Frame {
+            left: x0 as u16, top: y0 as u16, width: w as u16, height: (y1 - y0) as u16, delay: self.delay_cs,
+            transparent: Some(TRANSPARENT), dispose: gif::DisposalMethod::Keep, buffer: indices.into(),
+            ..gif::Frame::default()
+        };
+        self.encoder.as_mut().expect("created above").write_frame(&frame).map_err(|e| e.to_string())?;
+        self.previous = rgb.to_vec();
         Ok(())
     }
 
     fn finish(self: Box<Self>) -> Result<(), String> {
-        let mut writer = self.encoder.into_inner().map_err(|e| e.to_string())?;
+        let encoder = self.encoder.ok_or("no frames were rendered")?;
+        let mut writer = encoder.into_inner().map_err(|e| e.to_string())?;
         writer.flush().map_err(|e| e.to_string())
     }
 }
@@ -113,10 +151,8 @@ fn open_sink(path: &Path, width: i32, height: i32, fps: f64) -> Result<Box<dyn F
     match path.extension().and_then(|e| e.to_str()) {
         Some("gif") => {
             let file = std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
-            let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), width as u16, height as u16, &[]).map_err(|e| write_err(e.to_string()))?;
-            encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| write_err(e.to_string()))?;
             let delay_cs = (100.0 / fps).round() as u16;
-            Ok(Box::new(GifSink { encoder, previous: None, width: width as usize, height: height as usize, delay_cs }))
+            Ok(Box::new(GifSink { encoder: None, file: Some(file), palette: None, previous: Vec::new(), width: width as usize, height: height as usize, delay_cs }))
         }
         Some("mp4") => {
             let child = std::process::Command::new("ffmpeg")

@@ -102,6 +102,8 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let ckpt = dir.join("checkpoint");
     let csv = dir.join("train.csv");
     let (mut senv, pool_size, pool_attempts) = build_stage_env(req, seed)?;
+    // The configuration this stage was trained with (the run's config.toml holds the latest stage's).
+    write_atomic(&dir.join(crate::store::CONFIG_FILE), req.cfg.to_toml().as_bytes())?;
     let t = &req.cfg.training;
     let (mut trainer, mut rows) = if req.resume && ckpt.join(skillchain_rl::CHECKPOINT_FILE).exists() {
         let trainer = Trainer::resume(&ckpt, &senv)?;

@@ -94,7 +94,7 @@ impl OffscreenRenderer {
             mjv_defaultScene(scene.as_mut());
             mjv_makeScene(model.ffi(), scene.as_mut(), MAX_SCENE_GEOMS);
             mjr_defaultContext(context.as_mut());
-            mjr_makeContext(model.ffi(), context.as_mut(), mjtFontScale::mjFONTSCALE_150 as i32);
+            mjr_makeContext(model.ffi(), context.as_mut(), mjtFontScale::mjFONTSCALE_100 as i32);
             mjr_setBuffer(mjtFramebuffer::mjFB_OFFSCREEN as i32, context.as_mut());
             mjv_defaultCamera(&mut camera);
             camera.type_ = mjtCamera::mjCAMERA_FIXED as i32;
