@@ -91,10 +91,12 @@ fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usi
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    if let Some(steps) = hold(env, 1.0, None, s.close_steps, 0, hook)? {
-        return Ok(StageOutcome { success: false, steps, unstable: true });
+    for (gripper, steps, t0) in [(-1.0, s.settle_steps, 0), (1.0, s.close_steps, s.settle_steps)] {
+        if let Some(steps) = hold(env, gripper, None, steps, t0, hook)? {
+            return Ok(StageOutcome { success: false, steps, unstable: true });
+        }
     }
-    Ok(StageOutcome { success: env.quantities().grasping, steps: s.close_steps, unstable: false })
+    Ok(StageOutcome { success: env.quantities().grasping, steps: s.settle_steps + s.close_steps, unstable: false })
 }
 
 /// Scripted put: open, back away with one joint, then check the placed state.

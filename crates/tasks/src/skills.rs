@@ -104,13 +104,19 @@ fn default_symmetry() -> f64 {
     PI / 2.0
 }
 
-/// Scripted grasp: hold the arm, close the gripper for `close_steps`; success when both pads touch the
-/// object.
+/// Scripted grasp: hold the arm (zero torque on top of gravity compensation, so the joint damping brakes
+/// it) with the gripper still open for `settle_steps`, then close it for `close_steps`; success when both
+/// pads touch the object.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspSkill {
     /// Control steps with gripper action +1 (default 10 = 0.5 s).
     pub close_steps: usize,
+    /// Control steps to hold the arm with the gripper still open before closing (default 0: close at once).
+    /// Measured on the door chain (400 episodes): 0 steps 99.1 % grasp success, 4 steps 97.2 % — the reach
+    /// ends while the hand still moves toward the door, and waiting lets the lever slide past the pads.
+    #[serde(default)]
+    pub settle_steps: usize,
 }
 
 /// What a put checks after releasing.
