@@ -52,7 +52,9 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
     tracing::info!(run_dir = %out.display(), "training {}", args.task);
     for i in selected {
         let stage = &stages[i];
-        let episodes = args.episodes.or(stage.episodes).unwrap_or(1000);
+        let Some(episodes) = args.episodes.or(stage.episodes) else {
+            bail!("stage '{}' has no episode budget: set `episodes` for it in the config or pass --episodes", stage.name);
+        };
         let req = TrainRequest { task: args.task, stage_index: i, cfg: &cfg, run_dir: &out, episodes, seed: args.seed, resume: args.resume };
         let bar = progress_bar(episodes as u64, &stage.name);
         let summary = train_stage(&req, &mut |log, stats| {
