@@ -6,7 +6,7 @@ use tracing_subscriber::EnvFilter;
 
 /// Task decomposition + Soft Actor-Critic for a simulated Franka Panda (door, stack, nut assembly).
 #[derive(Debug, Parser)]
-#[command(name = "skillchain", version, about)]
+#[command(name = "skillchain", version)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
