@@ -4,7 +4,7 @@
 //! MP4 goes through `ffmpeg` if installed.
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
-use crate::rollout::run_chain;
+use crate::rollout::{run_chain, StageLimits};
 use crate::store::{load_policies, trained_prefix, StoreError};
 use skillchain_sim::render::{OffscreenRenderer, RenderError};
 use skillchain_sim::SimError;
@@ -199,7 +199,7 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
     for e in 0..req.episodes {
         env.reset(eval_seed(req.seed, 0, e));
         let names: Vec<String> = stages.iter().map(|s| s.name.clone()).collect();
-        let outcomes = run_chain(&mut env, stages, &mut policies, stages.len(), req.cfg.training.horizon, &mut |env, k, t| {
+        let outcomes = run_chain(&mut env, stages, &mut policies, stages.len(), StageLimits::of(&req.cfg.training), &mut |env, k, t| {
             if t % req.frame_every.max(1) != 0 || failure.is_some() {
                 return;
             }

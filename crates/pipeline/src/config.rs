@@ -13,8 +13,8 @@ use std::path::Path;
 pub struct TrainingConfig {
     /// Steps per stage episode (paper: 300).
     pub horizon: usize,
-    /// End a stage episode as soon as its success criterion holds, as a true termination (default true;
-    /// chaining hands over to the next stage at that moment).
+    /// End a stage episode as soon as its success criterion holds, as a true termination, and, when
+    /// chaining (start pools, eval, render), hand over to the next stage at that moment (default true).
     pub terminate_on_success: bool,
     /// Energy weight of r_e = w * sum |F_i| (Eq. 9: -0.00003).
     pub energy_weight: f64,

@@ -6,7 +6,7 @@
 //! reached it (so its start states are exactly those produced by successful earlier stages, as in the
 //! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
 use crate::config::RunConfig;
-use crate::rollout::run_chain;
+use crate::rollout::{run_chain, StageLimits};
 use crate::store::{load_policies, trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
@@ -101,7 +101,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
-            let outcomes = run_chain(&mut env, stages, &mut policies, n, req.cfg.training.horizon, &mut |_, _, _| {})?;
+            let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits::of(&req.cfg.training), &mut |_, _, _| {})?;
             for (k, o) in outcomes.iter().enumerate() {
                 attempts[k][trial] += 1;
                 successes[k][trial] += u64::from(o.success);

@@ -17,6 +17,21 @@ pub struct StageOutcome {
     pub unstable: bool,
 }
 
+/// How long a learned stage may run when chained: its horizon, and whether it hands over at success
+/// (`training.horizon`, `training.terminate_on_success`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StageLimits {
+    pub horizon: usize,
+    pub stop_on_success: bool,
+}
+
+impl StageLimits {
+    /// The limits a run configuration sets.
+    pub fn of(training: &crate::config::TrainingConfig) -> Self {
+        Self { horizon: training.horizon, stop_on_success: training.terminate_on_success }
+    }
+}
+
 /// Called after every control step with the stage index and the step within the stage (for rendering).
 pub type StepHook<'a> = &'a mut dyn FnMut(&mut TaskEnv, usize, usize);
 
@@ -130,13 +145,13 @@ pub fn run_stage(
     env: &mut TaskEnv,
     stage: &StageConfig,
     policy: Option<&mut Policy>,
-    horizon: usize,
+    limits: StageLimits,
     hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
     match (&stage.skill, policy) {
         (Skill::Grasp(g), _) => run_grasp(env, g, hook),
         (Skill::Put(p), _) => run_put(env, p, hook),
-        (_, Some(policy)) => run_learned(env, stage, policy, horizon, true, hook),
+        (_, Some(policy)) => run_learned(env, stage, policy, limits.horizon, limits.stop_on_success, hook),
         (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
     }
 }
@@ -151,12 +166,12 @@ pub fn run_chain(
     stages: &[StageConfig],
     policies: &mut ChainPolicies,
     end: usize,
-    horizon: usize,
+    limits: StageLimits,
     hook: StepHook<'_>,
 ) -> Result<Vec<StageOutcome>, SimError> {
     let mut outcomes = Vec::with_capacity(end);
     for (k, stage) in stages[..end].iter().enumerate() {
-        let out = run_stage(env, stage, policies[k].as_mut(), horizon, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
+        let out = run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
         outcomes.push(out);
         if !out.success {
             break;

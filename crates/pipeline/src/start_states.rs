@@ -1,7 +1,7 @@
 //! Start states of a stage (paper Remark 1): states produced by running the previous stages — trained
 //! policies acting deterministically and the scripted actions — from fresh randomised resets, kept where
 //! every previous stage met its success criterion.
-use crate::rollout::{run_chain, ChainPolicies};
+use crate::rollout::{run_chain, ChainPolicies, StageLimits};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_sim::{SimError, SimState};
@@ -25,21 +25,28 @@ pub enum PoolError {
     Sim(#[from] SimError),
 }
 
-/// Builds a pool of `size` start states for stage `stage_index` by running the stages before it.
+/// What pool to build.
+#[derive(Debug, Clone, Copy)]
+pub struct PoolSpec {
+    /// The stage the pool is for.
+    pub stage_index: usize,
+    /// States to keep.
+    pub size: usize,
+    /// Fresh resets allowed per kept state.
+    pub max_attempts_per_state: usize,
+    /// How the earlier stages run.
+    pub limits: StageLimits,
+    /// Seed of the reset stream.
+    pub seed: u64,
+}
+
+/// Builds a pool of `spec.size` start states for stage `spec.stage_index` by running the stages before it.
 /// Stage 0 needs no pool (it starts from fresh resets); this returns an empty pool for it.
 ///
 /// # Errors
 /// [`PoolError::TooFewSuccesses`] when fewer than `size` successes arrive within `size * max_attempts`.
-pub fn build_pool(
-    env: &mut TaskEnv,
-    stages: &[StageConfig],
-    policies: &mut ChainPolicies,
-    stage_index: usize,
-    size: usize,
-    max_attempts_per_state: usize,
-    horizon: usize,
-    seed: u64,
-) -> Result<StartPool, PoolError> {
+pub fn build_pool(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut ChainPolicies, spec: PoolSpec) -> Result<StartPool, PoolError> {
+    let PoolSpec { stage_index, size, max_attempts_per_state, limits, seed } = spec;
     let mut pool = StartPool::default();
     if stage_index == 0 {
         return Ok(pool);
@@ -52,7 +59,7 @@ pub fn build_pool(
         }
         pool.attempts += 1;
         env.reset(rng.next_u64());
-        let outcomes = run_chain(env, stages, policies, stage_index, horizon, &mut |_, _, _| {})?;
+        let outcomes = run_chain(env, stages, policies, stage_index, limits, &mut |_, _, _| {})?;
         if outcomes.len() == stage_index && outcomes.iter().all(|o| o.success) {
             pool.states.push(env.snapshot());
         }

@@ -5,7 +5,8 @@ use crate::config::RunConfig;
 use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
-use crate::start_states::{build_pool, PoolError};
+use crate::rollout::StageLimits;
+use crate::start_states::{build_pool, PoolError, PoolSpec};
 use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{CheckpointError, SacError, TrainError, Trainer};
@@ -80,7 +81,14 @@ fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize
     let t = &req.cfg.training;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut policies = load_policies(req.run_dir, req.task, stages, req.stage_index, seed)?;
-    let pool = build_pool(&mut env, stages, &mut policies, req.stage_index, t.start_pool_size, t.start_pool_max_attempts_per_state, t.horizon, seed)?;
+    let spec = PoolSpec {
+        stage_index: req.stage_index,
+        size: t.start_pool_size,
+        max_attempts_per_state: t.start_pool_max_attempts_per_state,
+        limits: StageLimits::of(t),
+        seed,
+    };
+    let pool = build_pool(&mut env, stages, &mut policies, spec)?;
     let (size, attempts) = (pool.states.len(), pool.attempts);
     tracing::info!(stage = %stage.name, pool = size, attempts, "start-state pool ready");
     let senv = StageEnv::new(env, stage.clone(), pool, t);
@@ -128,7 +136,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         if steps_to_bar.is_none() && stats.full() && stats.success_rate() >= t.early_stop_success {
             steps_to_bar = Some(summary.env_steps);
         }
-        if trainer.episodes() as usize % t.checkpoint_every_episodes == 0 {
+        if (trainer.episodes() as usize).is_multiple_of(t.checkpoint_every_episodes) {
             save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
         }
     }

@@ -2,8 +2,8 @@
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_pipeline::config::RunConfig;
-use skillchain_pipeline::rollout::{run_learned, ChainPolicies};
-use skillchain_pipeline::start_states::build_pool;
+use skillchain_pipeline::rollout::{run_learned, ChainPolicies, StageLimits};
+use skillchain_pipeline::start_states::{build_pool, PoolSpec};
 use skillchain_rl::{Policy, Sac, SacConfig};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{ReachSkill, ReachTarget, Skill};
@@ -32,7 +32,8 @@ fn start_states_are_the_states_the_previous_stage_ended_in() {
     let stages = vec![loose_reach("first"), loose_reach("second")];
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), Some(random_policy(tmp.path(), 2))];
-    let pool = build_pool(&mut env, &stages, &mut policies, 1, 3, 2, 50, 99).unwrap();
+    let spec = |size, attempts, horizon, seed| PoolSpec { stage_index: 1, size, max_attempts_per_state: attempts, limits: StageLimits { horizon, stop_on_success: true }, seed };
+    let pool = build_pool(&mut env, &stages, &mut policies, spec(3, 2, 50, 99)).unwrap();
     assert_eq!(pool.states.len(), 3);
     assert_eq!(pool.attempts, 3, "a criterion that always holds succeeds every time");
     // Replay by hand: same reset seeds, the first stage's policy, stop at success.
@@ -57,7 +58,8 @@ fn a_pool_that_cannot_fill_fails_clearly() {
     let stages = vec![first, loose_reach("second")];
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), None];
-    let err = build_pool(&mut env, &stages, &mut policies, 1, 2, 2, 5, 1).unwrap_err().to_string();
+    let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 2, limits: StageLimits { horizon: 5, stop_on_success: true }, seed: 1 };
+    let err = build_pool(&mut env, &stages, &mut policies, spec).unwrap_err().to_string();
     assert!(err.contains("0 times in 4 attempts"), "{err}");
 }
 

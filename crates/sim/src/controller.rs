@@ -57,8 +57,8 @@ impl TorqueController {
 
     /// Latches a (clipped, finite) action for the coming substeps: arm torques and the gripper target.
     pub fn set_action(&mut self, action: &[f64; ARM_DOF + 1]) {
-        for i in 0..ARM_DOF {
-            self.torque[i] = self.config.torque_scale[i] * action[i];
+        for ((torque, scale), a) in self.torque.iter_mut().zip(&self.config.torque_scale).zip(action) {
+            *torque = scale * a;
         }
         let target = self.gripper_target - self.config.gripper_rate * action[ARM_DOF];
         self.gripper_target = target.clamp(0.0, self.config.max_finger_opening);

@@ -205,9 +205,8 @@ impl Simulation {
 
     /// Sets the arm joint angles (velocities zeroed) without stepping.
     pub fn set_arm_q(&mut self, q: &[f64; ARM_DOF]) {
-        for i in 0..ARM_DOF {
-            let (qa, da) = (self.handles.arm_qpos[i], self.handles.arm_dof[i]);
-            self.data.qpos_mut()[qa] = q[i];
+        for ((&qa, &da), &value) in self.handles.arm_qpos.iter().zip(&self.handles.arm_dof).zip(q) {
+            self.data.qpos_mut()[qa] = value;
             self.data.qvel_mut()[da] = 0.0;
         }
     }
