@@ -53,7 +53,9 @@ impl EpisodeLog {
 
     fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{:.6},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.2}",
+            // The return is written exactly (shortest round-trip form): resume rebuilds the moving averages
+            // from it, and must get the same numbers as the uninterrupted run.
+            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.2}",
             self.episode, self.env_steps, self.length, self.episode_return, u8::from(self.success), u8::from(self.unstable),
             self.critic_loss, self.actor_loss, self.alpha, self.q_mean, self.moving_return, self.success_rate, self.wall_s
         )

@@ -35,7 +35,15 @@ impl StageLimits {
 /// Called after every control step with the stage index and the step within the stage (for rendering).
 pub type StepHook<'a> = &'a mut dyn FnMut(&mut TaskEnv, usize, usize);
 
-/// Applies a learned stage's gripper mode to the policy's 8th output.
+/// Index of the gripper channel in the 8-D action.
+pub const GRIPPER: usize = 7;
+
+/// Width of a learned stage's policy output: 8 when it drives the gripper, 7 when the stage holds it.
+pub fn policy_action_dim(mode: GripperMode) -> usize {
+    if mode == GripperMode::Policy { GRIPPER + 1 } else { GRIPPER }
+}
+
+/// Applies a learned stage's gripper mode to the policy's gripper output (ignored unless `Policy`).
 pub fn gripper_channel(mode: GripperMode, policy_value: f64) -> f64 {
     match mode {
         GripperMode::Policy => policy_value,
@@ -65,14 +73,18 @@ pub fn run_learned(
     hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
     let mut obs = Vec::with_capacity(env.task().obs_dim());
-    let mut act = vec![0.0f32; 8];
+    let mut act = vec![0.0f32; policy.meta().act_dim];
+    let mut a = [0.0f64; GRIPPER + 1];
     let mut success = false;
     for t in 0..horizon {
         let q = env.quantities();
         env.observe_into(&q, &mut obs);
         policy.act_into(&obs, true, &mut act);
-        let mut a: Vec<f64> = act.iter().map(|&v| v as f64).collect();
-        a[7] = gripper_channel(stage.gripper, a[7]);
+        for (dst, &v) in a.iter_mut().zip(&act) {
+            *dst = v as f64;
+        }
+        let policy_gripper = act.get(GRIPPER).map_or(0.0, |&v| v as f64);
+        a[GRIPPER] = gripper_channel(stage.gripper, policy_gripper);
         if !step_or_unstable(env, &a)? {
             return Ok(StageOutcome { success: false, steps: t + 1, unstable: true });
         }

@@ -2,7 +2,7 @@
 //! the stage's task-specific reward plus the energy term, success as a true termination, the horizon and
 //! physics blow-ups as truncations.
 use crate::config::TrainingConfig;
-use crate::rollout::gripper_channel;
+use crate::rollout::{gripper_channel, policy_action_dim, GRIPPER};
 use crate::start_states::StartPool;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -85,8 +85,10 @@ impl Env for StageEnv {
         self.env.task().obs_dim()
     }
 
+    /// 8 (seven joint torques and the gripper) when the policy drives the gripper; 7 when the stage holds it
+    /// open or closed, so that the critic never sees an action dimension without effect.
     fn action_dim(&self) -> usize {
-        self.action.len()
+        policy_action_dim(self.stage.gripper)
     }
 
     fn reset(&mut self, seed: u64) -> Result<Vec<f32>, SimError> {
@@ -107,7 +109,8 @@ impl Env for StageEnv {
         for (dst, &a) in self.action.iter_mut().zip(action) {
             *dst = a as f64;
         }
-        self.action[7] = gripper_channel(self.stage.gripper, self.action[7]);
+        let policy_gripper = if action.len() > GRIPPER { self.action[GRIPPER] } else { 0.0 };
+        self.action[GRIPPER] = gripper_channel(self.stage.gripper, policy_gripper);
         self.t += 1;
         match self.env.step(&self.action) {
             Ok(()) => {}

@@ -28,7 +28,7 @@ pub enum StoreError {
     Config(#[from] ConfigError),
     #[error("i/o error at {path}: {source}")]
     Io { path: PathBuf, #[source] source: std::io::Error },
-    #[error("policy for stage '{stage}' expects obs {got}, the {task} task has {expected}")]
+    #[error("policy for stage '{stage}' has input or output width {got}, the {task} task needs {expected}")]
     WrongShape { task: String, stage: String, expected: usize, got: usize },
 }
 
@@ -114,6 +114,10 @@ pub fn load_policies(dir: &Path, task: TaskKind, stages: &[StageConfig], end: us
             return Err(StoreError::MissingPolicy { task: task.name().into(), stage: s.name.clone(), path });
         }
         let policy = Policy::load(&path, seed)?;
+        let acts = [crate::rollout::policy_action_dim(s.gripper), crate::rollout::GRIPPER + 1];
+        if !acts.contains(&policy.meta().act_dim) {
+            return Err(StoreError::WrongShape { task: task.name().into(), stage: s.name.clone(), expected: acts[0], got: policy.meta().act_dim });
+        }
         if policy.meta().obs_dim != task.obs_dim() {
             return Err(StoreError::WrongShape { task: task.name().into(), stage: s.name.clone(), expected: task.obs_dim(), got: policy.meta().obs_dim });
         }

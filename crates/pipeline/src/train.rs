@@ -9,7 +9,7 @@ use crate::rollout::StageLimits;
 use crate::start_states::{build_pool, PoolError, PoolSpec};
 use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
-use skillchain_rl::{CheckpointError, SacError, TrainError, Trainer};
+use skillchain_rl::{CheckpointError, Env, SacError, TrainError, Trainer};
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
@@ -120,7 +120,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         tracing::info!(stage = %stage.name, episodes = trainer.episodes(), "resumed from checkpoint");
         (trainer, rows)
     } else {
-        (Trainer::new(req.task.obs_dim(), 8, &req.cfg.sac, seed)?, Vec::new())
+        (Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?, Vec::new())
     };
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
