@@ -5,7 +5,7 @@
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
 use crate::rollout::{run_chain, StageLimits};
-use crate::store::{load_policies, trained_prefix, StoreError};
+use crate::store::{load_trained_prefix, StoreError};
 use skillchain_sim::render::{OffscreenRenderer, RenderError};
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -182,15 +182,9 @@ pub struct RenderSummary {
 /// Missing OpenGL (with the package to install), missing policies, simulation or write failures.
 pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary, AnimationError> {
     let all = req.cfg.chains.of(req.task);
-    let available = trained_prefix(req.policies_dir, all);
-    if available == 0 {
-        load_policies(req.policies_dir, req.task, all, all.len(), req.seed)?; // reports the missing policy
-    }
-    if available < all.len() {
-        tracing::warn!(stage = %all[available].name, "no policy for this stage yet: rendering the stages before it");
-    }
+    let (available, mut policies) = load_trained_prefix(req.policies_dir, req.task, all, req.seed)?;
     let stages = &all[..available];
-    let mut policies = load_policies(req.policies_dir, req.task, stages, stages.len(), req.seed)?;
+    let names: Vec<String> = stages.iter().map(|s| s.name.clone()).collect();
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut renderer = OffscreenRenderer::new(env.sim().model(), req.width, req.height, "front")?;
     let fps = 20.0 / req.frame_every.max(1) as f64;
@@ -198,7 +192,6 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
     let (mut frames, mut chain_success, mut failure) = (0, Vec::new(), None::<String>);
     for e in 0..req.episodes {
         env.reset(eval_seed(req.seed, 0, e));
-        let names: Vec<String> = stages.iter().map(|s| s.name.clone()).collect();
         let outcomes = run_chain(&mut env, stages, &mut policies, stages.len(), StageLimits::of(&req.cfg.training), &mut |env, k, t| {
             if t % req.frame_every.max(1) != 0 || failure.is_some() {
                 return;

@@ -7,7 +7,7 @@
 //! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
 use crate::config::RunConfig;
 use crate::rollout::{run_chain, StageLimits};
-use crate::store::{load_policies, trained_prefix, StoreError};
+use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -85,14 +85,7 @@ fn mean(v: &[f64]) -> f64 {
 /// Missing or corrupt policies, simulation failures.
 pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Result<EvalReport, EvalError> {
     let stages = req.cfg.chains.of(req.task);
-    let n = trained_prefix(req.policies_dir, stages);
-    if n == 0 {
-        load_policies(req.policies_dir, req.task, stages, stages.len(), req.seed)?; // names the missing policy
-    }
-    if n < stages.len() {
-        tracing::warn!(stage = %stages[n].name, dir = %req.policies_dir.display(), "no policy for this stage: evaluating the stages before it; the full chain cannot succeed");
-    }
-    let mut policies = load_policies(req.policies_dir, req.task, stages, n, req.seed)?;
+    let (n, mut policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut attempts = vec![vec![0u64; req.trials]; stages.len()];
     let mut successes = vec![vec![0u64; req.trials]; stages.len()];

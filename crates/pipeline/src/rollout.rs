@@ -76,8 +76,8 @@ pub fn run_learned(
     let mut act = vec![0.0f32; policy.meta().act_dim];
     let mut a = [0.0f64; GRIPPER + 1];
     let mut success = false;
+    let mut q = env.quantities();
     for t in 0..horizon {
-        let q = env.quantities();
         env.observe_into(&q, &mut obs);
         policy.act_into(&obs, true, &mut act);
         for (dst, &v) in a.iter_mut().zip(&act) {
@@ -89,7 +89,9 @@ pub fn run_learned(
             return Ok(StageOutcome { success: false, steps: t + 1, unstable: true });
         }
         hook(env, t);
-        success = evaluate(&stage.skill, &env.quantities()).is_some_and(|(_, s)| s);
+        // Read once per step: for the success check now and for the next observation.
+        q = env.quantities();
+        success = evaluate(&stage.skill, &q).is_some_and(|(_, s)| s);
         if success && stop_on_success {
             return Ok(StageOutcome { success, steps: t + 1, unstable: false });
         }

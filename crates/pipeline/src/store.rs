@@ -133,3 +133,19 @@ pub fn trained_prefix(dir: &Path, stages: &[StageConfig]) -> usize {
         .position(|s| s.skill.is_learned() && !stage_dir(dir, &s.name).join(POLICY_FILE).exists())
         .unwrap_or(stages.len())
 }
+
+/// Loads the policies of the longest runnable prefix of `stages` (see [`trained_prefix`]), warning about the
+/// first untrained stage; returns the prefix length and its policies.
+///
+/// # Errors
+/// As [`load_policies`]; when not even the first stage can run, the error names its missing policy.
+pub fn load_trained_prefix(dir: &Path, task: TaskKind, stages: &[StageConfig], seed: u64) -> Result<(usize, ChainPolicies), StoreError> {
+    let n = trained_prefix(dir, stages);
+    if n == 0 {
+        load_policies(dir, task, stages, stages.len(), seed)?;
+    }
+    if n < stages.len() {
+        tracing::warn!(stage = %stages[n].name, dir = %dir.display(), "no policy for this stage: running only the stages before it; the full chain cannot succeed");
+    }
+    Ok((n, load_policies(dir, task, stages, n, seed)?))
+}
