@@ -27,6 +27,10 @@ pub struct EnvConfig {
     pub stack: StackPlacement,
     /// Nut placement.
     pub nut: NutPlacement,
+    /// Factor on every positional-difference field of the observation (the P~ terms of Table 1, and the
+    /// position half of S~_n). Default 1: the paper's raw metres. Our extension: with 10 a 1 cm reach error
+    /// is 0.1 network input units instead of 0.01, so the critic can resolve the Eq. 15-20 success boxes.
+    pub difference_scale: f64,
 }
 
 /// Door assembly pose, sampled per episode (world frame, offsets from the nominal pose in door.xml).
@@ -88,6 +92,7 @@ impl Default for EnvConfig {
             door: DoorPlacement::default(),
             stack: StackPlacement::default(),
             nut: NutPlacement::default(),
+            difference_scale: 1.0,
         }
     }
 }
@@ -157,6 +162,7 @@ impl EnvConfig {
         check_range(self.nut.x, "env.nut.x")?;
         check_range(self.nut.y_square, "env.nut.y_square")?;
         check_range(self.nut.y_round, "env.nut.y_round")?;
-        check_range(self.nut.yaw, "env.nut.yaw")
+        check_range(self.nut.yaw, "env.nut.yaw")?;
+        check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")
     }
 }

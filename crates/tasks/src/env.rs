@@ -127,7 +127,7 @@ impl TaskEnv {
 
     /// Writes the observation of the current state (Table 1 layout) into `out`.
     pub fn observe_into(&self, q: &Quantities, out: &mut Vec<f32>) {
-        observation::write(&self.sim, q, out);
+        observation::write(&self.sim, q, self.config.difference_scale, out);
     }
 
     /// The observation of the current state.

@@ -69,12 +69,10 @@ impl ObsLayout {
     }
 }
 
-fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
 /// Writes the observation of the current state into `out` (cleared first), in the layout of `layout()`.
-pub fn write(sim: &Simulation, q: &Quantities, out: &mut Vec<f32>) {
+/// Every positional difference is multiplied by `difference_scale` (`env.difference_scale`, 1 = paper).
+pub fn write(sim: &Simulation, q: &Quantities, difference_scale: f64, out: &mut Vec<f32>) {
+    let sub = |a: &[f64; 3], b: &[f64; 3]| [0, 1, 2].map(|i| (a[i] - b[i]) * difference_scale);
     out.clear();
     let mut put = |vals: &[f64]| out.extend(vals.iter().map(|&v| v as f32));
     let ee = &q.ee;

@@ -47,6 +47,11 @@ pub struct ReachSkill {
     /// Success also requires the object to be held (stack reach-over, Eq. 16: "grasped the target block").
     #[serde(default)]
     pub require_grasp: bool,
+    /// Weight of an added linear distance term `k_distance * |P_e|` (our extension; default 0 = the paper's
+    /// Eq. 9). The quadratic term's slope vanishes at the target (4 cm^-1 smaller at 1 cm than at 25 cm),
+    /// the linear one's does not, so the last centimetres into the success box still pay.
+    #[serde(default)]
+    pub k_distance: f64,
 }
 
 /// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
@@ -181,6 +186,7 @@ impl Skill {
         match self {
             Skill::Reach(s) => {
                 cost("k", &s.k)?;
+                cost("k_distance", &[s.k_distance])?;
                 thr("success_sq", &s.success_sq)?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
@@ -251,7 +257,8 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
         Skill::Reach(s) => {
             let t = reach_point(s.target, &s.offset, q)?;
             let e2 = sq_errors(&q.ee.pos, &t);
-            Some((weighted(&s.k, &e2), below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
+            let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
+            Some((weighted(&s.k, &e2) + linear, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
         }
         Skill::Turn(s) => {
             let Objects::Door { hinge, latch, .. } = q.objects else { return None };

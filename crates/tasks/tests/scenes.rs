@@ -190,3 +190,22 @@ fn raw_replay_of_recorded_controls_follows_the_same_trajectory() {
     env.sim_mut().replay_raw(&trace);
     assert_eq!(env.sim().data().qpos(), &after_env[..]);
 }
+
+#[test]
+fn difference_scale_multiplies_only_the_difference_fields() {
+    let plain = env(TaskKind::Stack).observation();
+    let mut scaled_env = TaskEnv::new(TaskKind::Stack, EnvConfig { difference_scale: 10.0, ..EnvConfig::default() }).unwrap();
+    scaled_env.reset(7);
+    let scaled = scaled_env.observation();
+    let l = layout(TaskKind::Stack);
+    for name in ["ee_minus_block", "ee_minus_base", "block_minus_base"] {
+        for i in l.range(name).unwrap() {
+            assert!((scaled[i] - 10.0 * plain[i]).abs() < 1e-5, "{name}[{i}]: {} vs 10 x {}", scaled[i], plain[i]);
+        }
+    }
+    for name in ["p_ee", "q_ee", "p_block", "p_base"] {
+        for i in l.range(name).unwrap() {
+            assert_eq!(scaled[i], plain[i], "{name} must not be scaled");
+        }
+    }
+}

@@ -51,6 +51,22 @@ fn door_reach_reward_and_success_eq9_eq12() {
 }
 
 #[test]
+fn reach_linear_distance_term_adds_k_distance_times_euclidean_error() {
+    let mut s = skill(TaskKind::Door, "reach");
+    if let Skill::Reach(r) = &mut s {
+        r.k_distance = -1.5;
+    }
+    // |(0.1, 0.2, -0.05) - 0| = sqrt(0.0525); quadratic part -0.095 as in Eq. 9 above.
+    let (r, _) = evaluate(&s, &door_q([0.0; 3], [0.1, 0.2, -0.05], 0.0, 0.0)).unwrap();
+    assert_relative_eq!(r, -0.095 - 1.5 * 0.0525f64.sqrt(), epsilon = 1e-12);
+    assert!(s.validate().is_ok());
+    if let Skill::Reach(r) = &mut s {
+        r.k_distance = 0.5;
+    }
+    assert!(s.validate().unwrap_err().contains("k_distance"), "a positive weight would reward distance");
+}
+
+#[test]
 fn energy_term_is_minus_3e_5_times_force_sum() {
     assert_relative_eq!(energy_reward(-0.00003, &door_q([0.0; 3], [0.0; 3], 0.0, 0.0)), -0.003, epsilon = 1e-15);
 }
