@@ -25,9 +25,9 @@
         <geom contype="0" conaffinity="0" group="1" density="0"/>
       </default>
       <default class="finger">
-        <joint type="slide" axis="0 1 0" range="0 0.04" damping="20" armature="0.05" frictionloss="0.1"/>
-        <geom contype="1" conaffinity="2" condim="4" friction="1.5 0.005 0.0001" solref="0.005 1"
-              solimp="0.95 0.99 0.001" rgba="0.2 0.2 0.2 1" group="1"/>
+        <joint type="slide" axis="0 1 0" range="0 0.04" damping="100" armature="1" frictionloss="1"/>
+        <geom contype="1" conaffinity="2" condim="4" friction="1.5 0.005 0.0001" solref="0.01 1"
+              solimp="0.9 0.95 0.001" rgba="0.2 0.2 0.2 1" group="1"/>
       </default>
     </default>
   </default>
@@ -105,8 +105,9 @@
     <motor name="torque5" joint="joint5" ctrlrange="-12 12"/>
     <motor name="torque6" joint="joint6" ctrlrange="-12 12"/>
     <motor name="torque7" joint="joint7" ctrlrange="-12 12"/>
-    <!-- Finger position servos: kp * 0.04 m would exceed the cap; forcerange 35 N per finger = 70 N grip. -->
-    <position name="finger_left_servo" joint="finger_left" kp="2000" ctrlrange="0 0.04" forcerange="-35 35"/>
-    <position name="finger_right_servo" joint="finger_right" kp="2000" ctrlrange="0 0.04" forcerange="-35 35"/>
+    <!-- Finger position servos: kp 1000 N/m capped at 20 N per finger (robosuite's Panda-gripper values; the
+         stiffer 2000 N/m / 35 N launched light cubes, see docs/simulation.md). -->
+    <position name="finger_left_servo" joint="finger_left" kp="1000" ctrlrange="0 0.04" forcerange="-20 20"/>
+    <position name="finger_right_servo" joint="finger_right" kp="1000" ctrlrange="0 0.04" forcerange="-20 20"/>
   </actuator>
 </mujoco>

@@ -7,11 +7,11 @@
     <geom name="table" class="world" type="box" pos="0 0 0.775" size="0.4 0.4 0.025" material="table"/>
     <body name="cube_a" pos="0 0 0.82">
       <freejoint name="cube_a_joint"/>
-      <geom name="cube_a_geom" class="world" type="box" size="0.02 0.02 0.02" density="1000" rgba="0.85 0.15 0.15 1"/>
+      <geom name="cube_a_geom" class="world" type="box" size="0.02 0.02 0.02" density="1000" solref="0.02 1" rgba="0.85 0.15 0.15 1"/>
     </body>
     <body name="cube_b" pos="0.1 0.1 0.825">
       <freejoint name="cube_b_joint"/>
-      <geom name="cube_b_geom" class="world" type="box" size="0.025 0.025 0.025" density="1000" rgba="0.15 0.7 0.2 1"/>
+      <geom name="cube_b_geom" class="world" type="box" size="0.025 0.025 0.025" density="1000" solref="0.02 1" rgba="0.15 0.7 0.2 1"/>
     </body>
   </worldbody>
 </mujoco>

@@ -13,7 +13,7 @@ fn main() {
     let task: TaskKind = args[2].parse().unwrap();
     let stage_name = args.get(3).cloned().unwrap_or_else(|| "reach".into());
     let episodes: u64 = args.get(4).map(|s| s.parse().unwrap()).unwrap_or(10);
-    let cfg = RunConfig::default();
+    let cfg = skillchain_pipeline::store::stored_config(&dir).unwrap().unwrap_or_default();
     let stages = cfg.chains.of(task);
     let k = stages.iter().position(|s| s.name == stage_name).unwrap();
     let mut policies = load_policies(&dir, task, stages, k + 1, 0).unwrap();
