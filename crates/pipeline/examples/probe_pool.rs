@@ -22,7 +22,19 @@ fn main() {
     let mut fails = vec![0; k];
     for e in 0..episodes {
         env.reset(9000 + e);
-        let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();
+        let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |en, st, t| {
+            if e < 8 && st + 1 < stages.len() && stages[st + 1].name == "grasp" && t == 0 { let _ = en; }
+        }).unwrap();
+        if e < 8 {
+            // Hand-over to the grasp: replay up to it and print the tool orientation.
+            let g = stages.iter().position(|s| s.name == "grasp").unwrap_or(k);
+            let mut env2 = TaskEnv::new(task, cfg.env.clone()).unwrap();
+            env2.reset(9000 + e);
+            let o2 = run_chain(&mut env2, stages, &mut policies, g, limits, &mut |_, _, _| {}).unwrap();
+            let q = env2.quantities();
+            let m = env2.sim().grip_mat();
+            println!("episode {e}: before grasp ok {} rpy {:?} tool z axis {:?}", o2.iter().all(|o| o.success), q.ee.rpy.map(|v| (v * 100.0).round() / 100.0), [m[2], m[5], m[8]].map(|v| (v * 100.0).round() / 100.0));
+        }
         if out.len() == k && out.iter().all(|o| o.success) {
             handed += 1;
             let mut off = env.object_off_table(cfg.training.off_table_slack);

@@ -2,7 +2,6 @@
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
 use skillchain_pipeline::rollout::run_learned;
 use skillchain_pipeline::store::load_policies;
-use skillchain_pipeline::RunConfig;
 use skillchain_tasks::skills::{reach_point, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;

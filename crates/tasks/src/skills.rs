@@ -52,6 +52,11 @@ pub struct ReachSkill {
     /// the linear one's does not, so the last centimetres into the success box still pay.
     #[serde(default)]
     pub k_distance: f64,
+    /// Weight of an added tilt term `k_tilt * (1 - cos tilt)`, tilt = angle between the grip site's approach
+    /// axis and straight down (our extension; default 0 = the paper's Eq. 9). The paper's reach rewards
+    /// position only; a stack reach that arrives 20-50 deg tilted squeezes the cube against the hand.
+    #[serde(default)]
+    pub k_tilt: f64,
 }
 
 /// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
@@ -194,7 +199,7 @@ impl Skill {
         match self {
             Skill::Reach(s) => {
                 cost("k", &s.k)?;
-                cost("k_distance", &[s.k_distance])?;
+                cost("k_distance/k_tilt", &[s.k_distance, s.k_tilt])?;
                 thr("success_sq", &s.success_sq)?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
@@ -269,7 +274,8 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let t = reach_point(s.target, &s.offset, q)?;
             let e2 = sq_errors(&q.ee.pos, &t);
             let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
-            Some((weighted(&s.k, &e2) + linear, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
+            let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
+            Some((weighted(&s.k, &e2) + linear + tilt, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
         }
         Skill::Turn(s) => {
             let Objects::Door { hinge, latch, .. } = q.objects else { return None };
@@ -292,6 +298,12 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
         }
         Skill::Grasp(_) | Skill::Put(_) => None,
     }
+}
+
+/// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,
+/// z): -R_zz = 2 (x^2 + y^2) - 1.
+pub fn tool_down_cosine(quat: &[f64; 4]) -> f64 {
+    2.0 * (quat[1] * quat[1] + quat[2] * quat[2]) - 1.0
 }
 
 /// An angle reduced modulo `period` to [-period/2, period/2).

@@ -67,6 +67,29 @@ fn reach_linear_distance_term_adds_k_distance_times_euclidean_error() {
 }
 
 #[test]
+fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
+    let mut s = skill(TaskKind::Stack, "reach");
+    if let Skill::Reach(r) = &mut s {
+        r.k_tilt = -2.0;
+    }
+    let stack_q = |quat: [f64; 4]| Quantities {
+        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3] },
+        objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.5; 3], quat: [1.0, 0.0, 0.0, 0.0] } },
+        grasping: false,
+        actuator_force_abs_sum: 0.0,
+    };
+    // Pointing straight down (half turn about x): no tilt cost, and the reach is at its target.
+    let (r, ok) = evaluate(&s, &stack_q([0.0, 1.0, 0.0, 0.0])).unwrap();
+    assert_relative_eq!(r, 0.0, epsilon = 1e-12);
+    assert!(ok);
+    // Half turn about x, then 60 deg about the tool's y: cos tilt = 0.5, cost -2 * 0.5.
+    let (c, h) = ((PI / 6.0).cos(), (PI / 6.0).sin());
+    let quat = [0.0, c, 0.0, h]; // (0, 1, 0, 0) * (cos 30, 0, sin 30, 0)
+    let (r, _) = evaluate(&s, &stack_q(quat)).unwrap();
+    assert_relative_eq!(r, -1.0, epsilon = 1e-12);
+}
+
+#[test]
 fn energy_term_is_minus_3e_5_times_force_sum() {
     assert_relative_eq!(energy_reward(-0.00003, &door_q([0.0; 3], [0.0; 3], 0.0, 0.0)), -0.003, epsilon = 1e-15);
 }
