@@ -5,8 +5,17 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain. Floors are
-/// modest (RESULTS.md has the full evaluation: door chain 97.65 %).
-const FLOORS: &[(&str, &str, f64)] = &[("door", "reach", 0.8), ("door", "pull", 0.8), ("door", "chain", 0.7)];
+/// modest (RESULTS.md has the full evaluations: door chain 97.25 %; the stack and nut chains are shipped
+/// part-trained, so only their first stages have floors).
+const FLOORS: &[(&str, &str, f64)] = &[
+    ("door", "reach", 0.8),
+    ("door", "pull", 0.8),
+    ("door", "chain", 0.7),
+    ("stack", "reach-above", 0.5),
+    ("nut-round", "reach-above", 0.7),
+    ("nut-round", "align", 0.7),
+    ("nut-square", "reach-above", 0.7),
+];
 
 #[test]
 fn shipped_policies_load_and_score_above_a_floor() {

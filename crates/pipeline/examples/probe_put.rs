@@ -1,0 +1,41 @@
+//! Diagnostic: run a stack chain up to the put, then the put, and print where cube A ended relative to B.
+//! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes>
+use skillchain_pipeline::rollout::{run_chain, StageLimits};
+use skillchain_pipeline::store::{load_policies, stored_config};
+use skillchain_tasks::quantities::Objects;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let dir = PathBuf::from(&args[1]);
+    let episodes: u64 = args[2].parse().unwrap();
+    let task = TaskKind::Stack;
+    let cfg = stored_config(&dir).unwrap().unwrap_or_default();
+    let stages = cfg.chains.of(task);
+    let put = stages.iter().position(|s| s.name == "put").unwrap();
+    let mut policies = load_policies(&dir, task, stages, stages.len(), 0).unwrap();
+    let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
+    let limits = StageLimits::of(&cfg.training);
+    let show = |env: &TaskEnv, label: &str| {
+        let q = env.quantities();
+        if let Objects::Stack { block, base } = q.objects {
+            let d = [0, 1, 2].map(|i| ((block.pos[i] - base.pos[i]) * 1000.0).round());
+            let e = [0, 1, 2].map(|i| ((q.ee.pos[i] - block.pos[i]) * 1000.0).round());
+            println!("  {label}: A - B {d:?} mm, ee - A {e:?} mm, grasping {}, A quat {:?}", q.grasping, block.quat.map(|v| (v * 100.0).round() / 100.0));
+        }
+    };
+    for e in 0..episodes {
+        env.reset(7000 + e);
+        let out = run_chain(&mut env, stages, &mut policies, put, limits, &mut |_, _, _| {}).unwrap();
+        if out.len() < put || !out.iter().all(|o| o.success) {
+            continue;
+        }
+        println!("episode {e}");
+        show(&env, "before put");
+        let skillchain_tasks::skills::Skill::Put(p) = &stages[put].skill else { panic!("put stage") };
+        let o = skillchain_pipeline::rollout::run_put(&mut env, p, &mut |_, _| {}).unwrap();
+        show(&env, &format!("after put (success {})", o.success));
+    }
+}
+
