@@ -34,7 +34,15 @@ fn main() {
         println!("episode {e}");
         show(&env, "before put");
         let skillchain_tasks::skills::Skill::Put(p) = &stages[put].skill else { panic!("put stage") };
-        let o = skillchain_pipeline::rollout::run_put(&mut env, p, &mut |_, _| {}).unwrap();
+        let o = skillchain_pipeline::rollout::run_put(&mut env, p, &mut |en, t| {
+            if args.len() > 3 { if let Objects::Stack { block, base } = en.quantities().objects {
+                let d = [0, 1, 2].map(|i| ((block.pos[i] - base.pos[i]) * 1000.0).round());
+                let m = en.sim().model(); let dd = en.sim().data();
+                let n = dd.ffi().ncon as usize;
+                let names: Vec<String> = dd.contact()[..n].iter().map(|c| format!("{}-{}", m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom1 as usize).unwrap_or("?"), m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom2 as usize).unwrap_or("?"))).filter(|s| s.contains("cube_a")).collect();
+                println!("    t {t}: A - B {d:?} fingers {:?} contacts {names:?}", en.sim().gripper_state().map(|v| (v * 1000.0).round()));
+            } }
+        }).unwrap();
         show(&env, &format!("after put (success {})", o.success));
     }
 }
