@@ -6,15 +6,16 @@ use skillchain_tasks::skills::{reach_point, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
+mod common;
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let dir = PathBuf::from(&args[1]);
     let task: TaskKind = args[2].parse().unwrap();
     let stage_name = args.get(3).cloned().unwrap_or_else(|| "reach".into());
     let episodes: u64 = args.get(4).map(|s| s.parse().unwrap()).unwrap_or(10);
-    let cfg = skillchain_pipeline::store::stored_config(&dir).unwrap().unwrap_or_default();
+    let (cfg, k) = common::load_run(&dir, task, &stage_name);
     let stages = cfg.chains.of(task);
-    let k = stages.iter().position(|s| s.name == stage_name).unwrap();
     let mut policies = load_policies(&dir, task, stages, k + 1, 0).unwrap();
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     for e in 0..episodes {
@@ -24,10 +25,7 @@ fn main() {
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
-            let d = env.sim().data();
-            let m = env.sim().model();
-            let n = d.ffi().ncon as usize;
-            let contacts: Vec<String> = d.contact()[..n].iter().map(|c| format!("{}-{}", m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom1 as usize).unwrap_or("?"), m.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, c.geom2 as usize).unwrap_or("?"))).collect();
+            let contacts = common::contact_names(&env, "");
             println!("episode {e}: success {} err {:?} q {:?} contacts {:?}", out.success, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
         }
     }

@@ -2,10 +2,12 @@
 //! mean (deterministic) or sampling from it, stopping at success as a chain does.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_stage -- <run-dir> <task> <stage> <episodes> [stoch]
 use skillchain_pipeline::rollout::{gripper_channel, GRIPPER};
-use skillchain_pipeline::store::{load_policies, stored_config};
+use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::evaluate;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
+
+mod common;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -13,9 +15,8 @@ fn main() {
     let task: TaskKind = args[2].parse().unwrap();
     let episodes: u64 = args[4].parse().unwrap();
     let deterministic = args.get(5).is_none_or(|s| s != "stoch");
-    let cfg = stored_config(&dir).unwrap().unwrap_or_default();
+    let (cfg, k) = common::load_run(&dir, task, &args[3]);
     let stages = cfg.chains.of(task);
-    let k = stages.iter().position(|s| s.name == args[3]).unwrap();
     let mut policies = load_policies(&dir, task, stages, k + 1, 7).unwrap();
     let policy = policies[k].as_mut().unwrap();
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();

@@ -1,22 +1,23 @@
-//! Diagnostic: build a stage's start pool as training does and step the stage env with zero actions,
-//! printing the rewards and terminations of the first steps.
+//! Diagnostic: build a stage's start pool as training does, run the stage's policy (sampling) in its stage
+//! env, and print how each episode ended (reward of the last step, lost object, cube positions).
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_stage_env -- <run-dir> <task> <stage> <episodes>
 use skillchain_pipeline::rollout::StageLimits;
 use skillchain_pipeline::stage_env::StageEnv;
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
-use skillchain_pipeline::store::{load_policies, stored_config};
+use skillchain_pipeline::store::load_policies;
 use skillchain_rl::Env;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
+
+mod common;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let dir = PathBuf::from(&args[1]);
     let task: TaskKind = args[2].parse().unwrap();
     let episodes: u64 = args[4].parse().unwrap();
-    let cfg = stored_config(&dir).unwrap().unwrap_or_default();
+    let (cfg, k) = common::load_run(&dir, task, &args[3]);
     let stages = cfg.chains.of(task);
-    let k = stages.iter().position(|s| s.name == args[3]).unwrap();
     let mut policies = load_policies(&dir, task, stages, k + 1, 0).unwrap();
     let mut policy = policies[k].take().unwrap();
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();

@@ -99,36 +99,14 @@ pub fn run_learned(
     Ok(StageOutcome { success, steps: horizon, unstable: false })
 }
 
-/// A scripted arm command during a hold: zero torque on top of compensation (the joint damping brakes the
-/// arm), optionally one joint driven at a fixed action, optionally a PD pull back to a pose.
-#[derive(Debug, Clone, Copy, Default)]
-struct ArmHold {
-    joint: Option<(usize, f64)>,
-    /// (pose, kp per rad, kd per rad/s), in action units.
-    pose: Option<([f64; GRIPPER], f64, f64)>,
-}
-
-impl ArmHold {
-    fn action(&self, env: &TaskEnv, gripper: f64) -> [f64; GRIPPER + 1] {
-        let mut a = [0.0; GRIPPER + 1];
-        a[GRIPPER] = gripper;
-        if let Some((q0, kp, kd)) = self.pose {
-            let (q, qd) = (env.sim().arm_q(), env.sim().arm_qd());
-            for i in 0..GRIPPER {
-                a[i] = (kp * (q0[i] - q[i]) - kd * qd[i]).clamp(-1.0, 1.0);
-            }
-        }
-        if let Some((j, v)) = self.joint {
-            a[j] = v;
-        }
-        a
+/// Holds the arm (zero torque on top of compensation) with a fixed gripper command for `steps`.
+fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let mut a = [0.0; 8];
+    a[7] = gripper;
+    if let Some((j, v)) = joint {
+        a[j] = v;
     }
-}
-
-/// Holds the arm as `arm` says with a fixed gripper command for `steps`; `Some(step)` if physics blew up.
-fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     for t in 0..steps {
-        let a = arm.action(env, gripper);
         if !step_or_unstable(env, &a)? {
             return Ok(Some(t0 + t + 1));
         }
@@ -137,16 +115,13 @@ fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, 
     Ok(None)
 }
 
-/// Scripted grasp: close the gripper while holding the arm (with `hold_kp`/`hold_kd` > 0, pulled back to
-/// the pose the grasp started in); success when both pads touch the object.
+/// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
 ///
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    let pose = (s.hold_kp > 0.0 || s.hold_kd > 0.0).then(|| (env.sim().arm_q(), s.hold_kp, s.hold_kd));
-    let arm = ArmHold { joint: None, pose };
     for (gripper, steps, t0) in [(-1.0, s.settle_steps, 0), (1.0, s.close_steps, s.settle_steps)] {
-        if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {
+        if let Some(steps) = hold(env, gripper, None, steps, t0, hook)? {
             return Ok(StageOutcome { success: false, steps, unstable: true });
         }
     }
@@ -159,9 +134,9 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
 /// Simulation errors other than instability.
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     let total = s.open_steps + s.retreat_steps;
-    let retreat = ArmHold { joint: Some((s.retreat_joint - 1, s.retreat_action)), pose: None };
-    for (gripper, arm, steps, t0) in [(-1.0, ArmHold::default(), s.open_steps, 0), (-1.0, retreat, s.retreat_steps, s.open_steps)] {
-        if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {
+    let retreat = Some((s.retreat_joint - 1, s.retreat_action));
+    for (gripper, joint, steps, t0) in [(-1.0, None, s.open_steps, 0), (-1.0, retreat, s.retreat_steps, s.open_steps)] {
+        if let Some(steps) = hold(env, gripper, joint, steps, t0, hook)? {
             return Ok(StageOutcome { success: false, steps, unstable: true });
         }
     }

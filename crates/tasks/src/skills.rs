@@ -128,14 +128,6 @@ pub struct GraspSkill {
     /// slide past the pads.
     #[serde(default)]
     pub settle_steps: usize,
-    /// Our extension (default 0 = zero torque, the arm coasting on its damping): proportional gain, action
-    /// units per rad, pulling each joint back to the pose the grasp started in. A reach ends the moment the
-    /// grip site enters the Eq. 15 box, often at 1-2 rad/s, and the coasting hand then closes beside the cube.
-    #[serde(default)]
-    pub hold_kp: f64,
-    /// Derivative gain of that hold, action units per rad/s (default 0).
-    #[serde(default)]
-    pub hold_kd: f64,
 }
 
 /// What a put checks after releasing.
@@ -216,10 +208,7 @@ impl Skill {
                 cost("k/k_orientation", &[s.k[0], s.k[1], s.k[2], s.k_orientation])?;
                 thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])
             }
-            Skill::Grasp(s) => {
-                ok(s.close_steps >= 1, "close_steps", "must be >= 1")?;
-                ok([s.hold_kp, s.hold_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "hold_kp/hold_kd", "must be finite and >= 0")
-            }
+            Skill::Grasp(s) => ok(s.close_steps >= 1, "close_steps", "must be >= 1"),
             Skill::Put(s) => {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;

@@ -1,0 +1,27 @@
+//! Shared set-up of the diagnostic examples: a run's stored configuration, stage lookup, contact names.
+#![allow(dead_code)]
+use mujoco_rs::prelude::MjtObjBase;
+use skillchain_pipeline::store::stored_config;
+use skillchain_pipeline::RunConfig;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::Path;
+
+/// The run's stored configuration (defaults if it has none) and the index of `stage` in `task`'s chain.
+pub fn load_run(dir: &Path, task: TaskKind, stage: &str) -> (RunConfig, usize) {
+    let cfg = stored_config(dir).expect("readable run config").unwrap_or_default();
+    let k = cfg.chains.of(task).iter().position(|s| s.name == stage).unwrap_or_else(|| panic!("no stage '{stage}' in {task}"));
+    (cfg, k)
+}
+
+/// "geom1-geom2" for every active contact whose pair name contains `filter` ("" for all).
+pub fn contact_names(env: &TaskEnv, filter: &str) -> Vec<String> {
+    let (m, d) = (env.sim().model(), env.sim().data());
+    let name = |g: i32| m.id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize).unwrap_or("?").to_string();
+    let n = d.ffi().ncon as usize;
+    d.contact()[..n].iter().map(|c| format!("{}-{}", name(c.geom1), name(c.geom2))).filter(|s| s.contains(filter)).collect()
+}
+
+/// Metres to whole millimetres, for printing.
+pub fn mm(v: [f64; 3]) -> [f64; 3] {
+    v.map(|x| (x * 1000.0).round())
+}
