@@ -2,9 +2,10 @@
 <mujoco>
   <compiler angle="radian" autolimits="true"/>
   <!-- 2 ms physics step (20 Hz control = 25 substeps, set in the env config). implicitfast integrates joint
-       damping implicitly; elliptic cones with impratio 10 give slip-free grasps of light objects. -->
+       damping implicitly; elliptic cones with impratio 10 give slip-free grasps of light objects; 50 line-search
+       iterations (robosuite's) keep box-box contacts from injecting energy (10 threw dropped cubes). -->
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" iterations="30"
-          ls_iterations="10" tolerance="1e-8"/>
+          ls_iterations="50" tolerance="1e-8"/>
   <size memory="4M"/>
   <visual>
     <global offwidth="640" offheight="480"/>

@@ -1,49 +1,83 @@
-//! Diagnostic: run a stack chain up to the put, then the put, and print where cube A ended relative to B.
+//! Diagnostic: run a stack chain up to the put, then try several put variants from the same hand-over state
+//! (restored from a snapshot) and count how often each stacks cube A on B.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes> [v]
-//! (`v`: also print every put step)
-use skillchain_pipeline::rollout::{run_chain, StageLimits};
+//! (`v`: print where cube A ended after each variant; `vv`: also trace every step of the first variant)
+use skillchain_pipeline::rollout::{run_chain, run_put, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;
+use skillchain_tasks::skills::{PutSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
 mod common;
 
+/// A put variant: a label and what it changes in the run's put stage.
+type Variant = (&'static str, fn(&mut PutSkill));
+const VARIANTS: [Variant; 6] = [
+    ("as configured", |_| {}),
+    ("settle 5", |p| p.settle_steps = 5),
+    ("settle 10", |p| p.settle_steps = 10),
+    ("no retreat", |p| p.retreat_steps = 0),
+    ("settle 5, push 10 N k 2000 c 40 retreat", |p| (p.settle_steps, p.lift_force, p.lift_stiffness, p.lift_damping) = (5, 10.0, 2000.0, 40.0)),
+    ("open 20 steps", |p| p.open_steps = 20),
+];
+
+fn variant(base: &PutSkill, (_, change): Variant) -> PutSkill {
+    let mut p = base.clone();
+    change(&mut p);
+    p
+}
+
+/// One line per put step: A relative to B, B, the grip site, finger state and the cubes' contacts.
+fn print_step(env: &TaskEnv, t: usize) {
+    let Objects::Stack { block, base } = env.quantities().objects else { return };
+    let d = common::mm([0, 1, 2].map(|i| block.pos[i] - base.pos[i]));
+    let fingers = env.sim().gripper_state().map(|v| (v * 1000.0).round());
+    let ee = common::mm(env.quantities().ee.pos);
+    println!("    t {t}: A - B {d:?} B {:?} ee {ee:?} mm, fingers {fingers:?}, contacts {:?}", common::mm(base.pos), common::contact_names(env, "cube"));
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let dir = PathBuf::from(&args[1]);
     let episodes: u64 = args[2].parse().unwrap();
+    let verbose = args.len() > 3;
+    let trace = args.get(3).is_some_and(|a| a == "vv");
     let task = TaskKind::Stack;
     let (cfg, put) = common::load_run(&dir, task, "put");
     let stages = cfg.chains.of(task);
+    let Skill::Put(base) = &stages[put].skill else { panic!("put stage") };
     let mut policies = load_policies(&dir, task, stages, stages.len(), 0).unwrap();
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     let limits = StageLimits::of(&cfg.training);
-    let show = |env: &TaskEnv, label: &str| {
-        let q = env.quantities();
-        if let Objects::Stack { block, base } = q.objects {
-            let d = common::mm([0, 1, 2].map(|i| block.pos[i] - base.pos[i]));
-            let e = common::mm([0, 1, 2].map(|i| q.ee.pos[i] - block.pos[i]));
-            println!("  {label}: A - B {d:?} mm, ee - A {e:?} mm, grasping {}, A quat {:?}", q.grasping, block.quat.map(|v| (v * 100.0).round() / 100.0));
-        }
-    };
+    let (mut tried, mut stacked) = (0, [0usize; VARIANTS.len()]);
     for e in 0..episodes {
         env.reset(7000 + e);
         let out = run_chain(&mut env, stages, &mut policies, put, limits, &mut |_, _, _| {}).unwrap();
         if out.len() < put || !out.iter().all(|o| o.success) {
             continue;
         }
-        println!("episode {e}");
-        show(&env, "before put");
-        let skillchain_tasks::skills::Skill::Put(p) = &stages[put].skill else { panic!("put stage") };
-        let o = skillchain_pipeline::rollout::run_put(&mut env, p, &mut |en, t| {
-            if args.len() > 3 { if let Objects::Stack { block, base } = en.quantities().objects {
-                let d = common::mm([0, 1, 2].map(|i| block.pos[i] - base.pos[i]));
-                let names = common::contact_names(en, "cube_a");
-                println!("    t {t}: A - B {d:?} fingers {:?} contacts {names:?}", en.sim().gripper_state().map(|v| (v * 1000.0).round()));
-            } }
-        }).unwrap();
-        show(&env, &format!("after put (success {})", o.success));
+        tried += 1;
+        let before = env.snapshot();
+        for (k, &v) in VARIANTS.iter().enumerate() {
+            let label = v.0;
+            env.restore(&before).unwrap();
+            let o = run_put(&mut env, &variant(base, v), &mut |en, t| {
+                if trace && k == 4 {
+                    print_step(en, t);
+                }
+            })
+            .unwrap();
+            stacked[k] += o.success as usize;
+            if verbose {
+                if let Objects::Stack { block, base } = env.quantities().objects {
+                    let d = common::mm([0, 1, 2].map(|i| block.pos[i] - base.pos[i]));
+                    println!("episode {e} {label}: success {}, A - B {d:?} mm", o.success);
+                }
+            }
+        }
+    }
+    for (k, (label, ..)) in VARIANTS.iter().enumerate() {
+        println!("{label}: stacked {}/{tried}", stacked[k]);
     }
 }
-

@@ -108,6 +108,14 @@ pub struct AssembleSkill {
     /// Rotational symmetry of the nut's hole, rad (pi/2 square, 2 pi round).
     #[serde(default = "default_symmetry")]
     pub symmetry: f64,
+    /// Weight of an added linear distance term `k_distance * |P_e|` (our extension, as on the reaches;
+    /// default 0 = the paper's Eq. 11).
+    #[serde(default)]
+    pub k_distance: f64,
+    /// Success also requires |dyaw| (modulo `symmetry`) below this, rad (our extension; default none = the
+    /// paper's Eq. 20, position only). A square nut dropped over its peg seats only when roughly square to it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_yaw: Option<f64>,
 }
 
 fn default_symmetry() -> f64 {
@@ -140,12 +148,34 @@ pub enum PutCheck {
     Seated,
 }
 
-/// Scripted put: open the gripper for `open_steps`, then drive one joint for `retreat_steps` to back away,
+/// Scripted put: optionally hold still for `settle_steps` and lift for `lift_steps`, open the gripper for
+/// `open_steps`, then drive one joint for `retreat_steps` to back away,
 /// then check the placed state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PutSkill {
     pub check: PutCheck,
+    /// Control steps to hold the arm with the gripper still closed before opening (our extension; default
+    /// 0 = the paper's release at once). A learned reach hands over at success while the arm still moves.
+    #[serde(default)]
+    pub settle_steps: usize,
+    /// Control steps of the retreat action with the gripper still closed, after settling and before opening
+    /// (our extension; default 0 = the paper's). Lifts the held object so that the opening fingers clear
+    /// what it is put on.
+    #[serde(default)]
+    pub lift_steps: usize,
+    /// Upward force at the grip site, N, for the lift and the retreat (our extension; default 0 = the paper's
+    /// single-joint retreat). When > 0 both phases apply the joint torques J^T F of
+    /// F = (k (x0 - x) - c v_x, k (y0 - y) - c v_y, lift_force), (x0, y0) where the put began: a straight-up
+    /// move, where the elbow retreat also swings the hand sideways (and, in the stack's pose, down).
+    #[serde(default)]
+    pub lift_force: f64,
+    /// k, the horizontal stiffness of that push, N/m (default 0).
+    #[serde(default)]
+    pub lift_stiffness: f64,
+    /// c, its horizontal damping, N s/m (default 0).
+    #[serde(default)]
+    pub lift_damping: f64,
     /// Steps with gripper action -1 (default 10).
     pub open_steps: usize,
     /// Joint (1-7) moved to back away (default 4, the elbow, whose negative action lifts the hand).
@@ -205,13 +235,16 @@ impl Skill {
                 thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])
             }
             Skill::Assemble(s) => {
-                cost("k/k_orientation", &[s.k[0], s.k[1], s.k[2], s.k_orientation])?;
-                thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])
+                cost("k/k_orientation/k_distance", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance])?;
+                thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])?;
+                thr("success_yaw", &s.success_yaw.map_or(vec![], |y| vec![y]))?;
+                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
             Skill::Grasp(s) => ok(s.close_steps >= 1, "close_steps", "must be >= 1"),
             Skill::Put(s) => {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
+                ok([s.lift_force, s.lift_stiffness, s.lift_damping].iter().all(|x| x.is_finite() && *x >= 0.0), "lift_force/lift_stiffness/lift_damping", "must be finite and >= 0")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }
@@ -283,7 +316,9 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return None };
             let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
             let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
-            Some((weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw, below(&e2, &s.success_sq)))
+            let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
+            let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
+            Some((weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear, below(&e2, &s.success_sq) && square))
         }
         Skill::Grasp(_) | Skill::Put(_) => None,
     }

@@ -172,6 +172,30 @@ fn nuts_dropped_beside_their_peg_do_not_seat() {
     }
 }
 
+/// A 1 cm drop reaches 0.44 m/s; with too few line-search iterations (ls_iterations 10 at impratio 10) the
+/// yawed box-box contact injected energy and threw the cube at up to 17 m/s.
+#[test]
+fn cube_dropped_off_centre_onto_the_base_cube_lands_without_gaining_energy() {
+    let mut env = env(TaskKind::Stack);
+    for k in 0..6 {
+        env.reset(100 + k);
+        let ObjectHandles::Stack(h) = env.objects().clone() else { panic!() };
+        let Objects::Stack { base, .. } = env.quantities().objects else { panic!() };
+        let ang = k as f64 * PI / 3.0;
+        let start = [base.pos[0] + 0.01 * ang.cos(), base.pos[1] + 0.01 * ang.sin(), base.pos[2] + h.half_a + h.half_b + 0.011];
+        env.set_free_pose(&h.cube_a, start, 0.37 * k as f64);
+        let mut fastest = 0.0f64;
+        for _ in 0..30 {
+            env.step(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0]).unwrap();
+            let v = &env.sim().data().qvel()[h.cube_a.dof..h.cube_a.dof + 3];
+            fastest = fastest.max(v.iter().map(|x| x * x).sum::<f64>().sqrt());
+        }
+        let Objects::Stack { block, base } = env.quantities().objects else { panic!() };
+        assert!(fastest < 0.6, "seed {k}: cube A reached {fastest} m/s");
+        assert!((block.pos[2] - base.pos[2] - h.half_a - h.half_b).abs() < 0.003, "seed {k}: A not resting on B: {:?}", block.pos);
+    }
+}
+
 #[test]
 fn raw_replay_of_recorded_controls_follows_the_same_trajectory() {
     // The env benchmark's reference replays the recorded controls with plain mj_step; it must reproduce the

@@ -133,6 +133,24 @@ fn assembly_reward_and_success_eq11_eq20() {
 }
 
 #[test]
+fn assembly_linear_cost_and_yaw_success_extensions() {
+    let mut s = skill(TaskKind::NutSquare, "assemble");
+    if let Skill::Assemble(a) = &mut s {
+        a.offset = [0.0, 0.0, 0.14];
+        a.k_distance = -1.0;
+        a.success_yaw = Some(0.15);
+    }
+    // Peg (0.23, 0.10, 0.85) + offset (0, 0, 0.14); the nut is 3 cm off in x and 4 cm in z: |P_e| = 5 cm.
+    let (r, ok) = evaluate(&s, &nut_q([0.0; 3], [0.26, 0.10, 1.03], 0.0)).unwrap();
+    assert_relative_eq!(r, -2.0 * 9e-4 - 1.0 * 16e-4 - 0.05, epsilon = 1e-12);
+    assert!(!ok);
+    let over = |yaw: f64| evaluate(&s, &nut_q([0.0; 3], [0.232, 0.10, 0.99], yaw)).unwrap().1;
+    assert!(over(PI / 2.0 + 0.1), "0.1 rad off square, modulo the quarter turn");
+    assert!(!over(0.2), "0.2 rad > 0.15");
+    assert!(!over(PI / 4.0), "diagonal");
+}
+
+#[test]
 fn stacked_put_check() {
     let s = skill(TaskKind::Stack, "put");
     let stacked = |dx: f64, dz: f64, grasping: bool| Quantities {
