@@ -15,11 +15,11 @@ mod common;
 type Variant = (&'static str, fn(&mut PutSkill));
 const VARIANTS: [Variant; 6] = [
     ("as configured", |_| {}),
-    ("settle 5", |p| p.settle_steps = 5),
-    ("settle 10", |p| p.settle_steps = 10),
     ("no retreat", |p| p.retreat_steps = 0),
-    ("settle 5, push 10 N k 2000 c 40 retreat", |p| (p.settle_steps, p.lift_force, p.lift_stiffness, p.lift_damping) = (5, 10.0, 2000.0, 40.0)),
     ("open 20 steps", |p| p.open_steps = 20),
+    ("retreat joint 2, xy tolerance 0.025", |p| (p.retreat_joint, p.xy_tolerance) = (2, 0.025)),
+    ("retreat joint 2 at -0.5", |p| p.retreat_joint = 2),
+    ("xy tolerance 0.025", |p| p.xy_tolerance = 0.025),
 ];
 
 fn variant(base: &PutSkill, (_, change): Variant) -> PutSkill {

@@ -148,34 +148,12 @@ pub enum PutCheck {
     Seated,
 }
 
-/// Scripted put: optionally hold still for `settle_steps` and lift for `lift_steps`, open the gripper for
-/// `open_steps`, then drive one joint for `retreat_steps` to back away,
+/// Scripted put: open the gripper for `open_steps`, then drive one joint for `retreat_steps` to back away,
 /// then check the placed state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PutSkill {
     pub check: PutCheck,
-    /// Control steps to hold the arm with the gripper still closed before opening (our extension; default
-    /// 0 = the paper's release at once). A learned reach hands over at success while the arm still moves.
-    #[serde(default)]
-    pub settle_steps: usize,
-    /// Control steps of the retreat action with the gripper still closed, after settling and before opening
-    /// (our extension; default 0 = the paper's). Lifts the held object so that the opening fingers clear
-    /// what it is put on.
-    #[serde(default)]
-    pub lift_steps: usize,
-    /// Upward force at the grip site, N, for the lift and the retreat (our extension; default 0 = the paper's
-    /// single-joint retreat). When > 0 both phases apply the joint torques J^T F of
-    /// F = (k (x0 - x) - c v_x, k (y0 - y) - c v_y, lift_force), (x0, y0) where the put began: a straight-up
-    /// move, where the elbow retreat also swings the hand sideways (and, in the stack's pose, down).
-    #[serde(default)]
-    pub lift_force: f64,
-    /// k, the horizontal stiffness of that push, N/m (default 0).
-    #[serde(default)]
-    pub lift_stiffness: f64,
-    /// c, its horizontal damping, N s/m (default 0).
-    #[serde(default)]
-    pub lift_damping: f64,
     /// Steps with gripper action -1 (default 10).
     pub open_steps: usize,
     /// Joint (1-7) moved to back away (default 4, the elbow, whose negative action lifts the hand).
@@ -244,7 +222,6 @@ impl Skill {
             Skill::Put(s) => {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
-                ok([s.lift_force, s.lift_stiffness, s.lift_damping].iter().all(|x| x.is_finite() && *x >= 0.0), "lift_force/lift_stiffness/lift_damping", "must be finite and >= 0")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }
