@@ -1,6 +1,6 @@
 //! Diagnostic: run the stages before `stage` from fresh resets. Reports, for the first episodes, the tool
 //! orientation at the hand-over to the grasp; for successful hand-overs, whether an object is (or within 5
-//! held steps goes) off the table; for failed stack grasps, the hand-over state and what the grasp did.
+//! held steps goes) off the table; for failed stack and nut grasps, the hand-over state and what the grasp did.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_pool -- <run-dir> <task> <stage> <episodes>
 use skillchain_pipeline::rollout::{run_chain, run_grasp, StageLimits};
 use skillchain_pipeline::store::load_policies;
@@ -75,6 +75,14 @@ fn off_table_while_held(env: &mut TaskEnv, slack: f64, e: u64) -> bool {
 /// Prints the stack hand-over state before a failed grasp, then re-runs the grasp and prints what moved.
 fn show_failed_grasp(env: &mut TaskEnv, g: &skillchain_tasks::skills::GraspSkill, e: u64) {
     let q = env.quantities();
+    if let Objects::Nut { handle_pos, nut_rpy, .. } = &q.objects {
+        let offset = mm([0, 1, 2].map(|i| q.ee.pos[i] - handle_pos[i]));
+        let r2 = |v: f64| (v * 100.0).round() / 100.0;
+        let (ee_rpy, nut_rpy) = (q.ee.rpy.map(r2), nut_rpy.map(r2));
+        run_grasp(env, g, &mut |_, _| {}).unwrap();
+        println!("episode {e}: grasp failed; ee - handle {offset:?} mm, ee rpy {ee_rpy:?} nut rpy {nut_rpy:?}; after: fingers {:?} contacts {:?}", mm_vec(env), common::contact_names(env, ""));
+        return;
+    }
     let Objects::Stack { block, .. } = q.objects else { return };
     let speed = env.sim().arm_qd().iter().map(|v| v * v).sum::<f64>().sqrt();
     let yaw_rel = (q.ee.rpy[2] - 2.0 * block.quat[3].atan2(block.quat[0])).rem_euclid(std::f64::consts::FRAC_PI_2);

@@ -1,6 +1,7 @@
-//! Diagnostic: run a trained reach policy and print the final per-axis errors (m) to its target.
+//! Diagnostic: run a chain up to a trained reach stage, then the reach for its full horizon, and print the
+//! final per-axis errors (m) to its target and whether the object is still held.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
-use skillchain_pipeline::rollout::run_learned;
+use skillchain_pipeline::rollout::{run_chain, run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::{reach_point, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -20,13 +21,17 @@ fn main() {
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     for e in 0..episodes {
         env.reset(1000 + e);
+        let before = run_chain(&mut env, stages, &mut policies, k, StageLimits::of(&cfg.training), &mut |_, _, _| {}).unwrap();
+        if before.len() < k || !before.iter().all(|o| o.success) {
+            continue;
+        }
         let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, false, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
             let contacts = common::contact_names(&env, "");
-            println!("episode {e}: success {} err {:?} q {:?} contacts {:?}", out.success, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
+            println!("episode {e}: success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
         }
     }
 }
