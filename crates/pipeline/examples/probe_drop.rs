@@ -1,7 +1,7 @@
 //! Diagnostic: drop a free nut from above its peg, or cube A from above cube B (no gripper), and report how
 //! often it seats / stays stacked, by drop height and xy offset.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_drop -- <nut-square|nut-round|stack> [yaw]
-//! (`yaw`: largest nut yaw off a multiple of pi/2, rad; default: any yaw)
+//! [tilt] (`yaw`: largest nut yaw off a multiple of pi/2, rad, or `any`; `tilt`: nut tilt about its x axis, rad)
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
@@ -41,7 +41,8 @@ fn main() {
     }
     let mut env = TaskEnv::new(task, EnvConfig::default()).unwrap();
     let table_z = env.config().nut.table_z;
-    let yaw_error: Option<f64> = std::env::args().nth(2).map(|s| s.parse().expect("yaw in rad"));
+    let yaw_error: Option<f64> = std::env::args().nth(2).filter(|s| s != "any").map(|s| s.parse().expect("yaw in rad"));
+    let tilt: f64 = std::env::args().nth(3).map_or(0.0, |s| s.parse().expect("tilt in rad"));
     for dz in [0.11, 0.12, 0.13, 0.15] {
         for r in [0.0, 0.004, 0.008, 0.011, 0.015] {
             let mut seated = 0;
@@ -56,6 +57,8 @@ fn main() {
                 };
                 let p = [h.peg_pos[0] + r * ang.cos(), h.peg_pos[1] + r * ang.sin(), h.peg_pos[2] + dz];
                 env.set_free_pose(&h.nut, p, yaw);
+                let (cy, sy, ct, st) = ((yaw / 2.0).cos(), (yaw / 2.0).sin(), (tilt / 2.0).cos(), (tilt / 2.0).sin());
+                env.sim_mut().data_mut().qpos_mut()[h.nut.qpos + 3..h.nut.qpos + 7].copy_from_slice(&[cy * ct, cy * st, sy * st, sy * ct]);
                 for _ in 0..40 {
                     env.step(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0]).unwrap();
                 }

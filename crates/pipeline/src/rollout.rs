@@ -99,14 +99,38 @@ pub fn run_learned(
     Ok(StageOutcome { success, steps: horizon, unstable: false })
 }
 
-/// Holds the arm (zero torque on top of compensation) with a fixed gripper command for `steps`.
-fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    let mut a = [0.0; 8];
-    a[7] = gripper;
-    if let Some((j, v)) = joint {
-        a[j] = v;
+/// What the arm does during a scripted phase (on top of bias compensation).
+#[derive(Debug, Clone, Copy)]
+enum ArmHold {
+    /// Zero torque: the joint damping brakes the arm.
+    Free,
+    /// One joint (0-based) at a fixed action.
+    Joint(usize, f64),
+    /// Joint-space PD to a pose: (pose, kp N m/rad, kd N m s/rad).
+    Pose([f64; GRIPPER], f64, f64),
+}
+
+/// The 8-D action of one scripted step.
+fn hold_action(env: &TaskEnv, arm: ArmHold, gripper: f64) -> [f64; GRIPPER + 1] {
+    let mut a = [0.0; GRIPPER + 1];
+    a[GRIPPER] = gripper;
+    match arm {
+        ArmHold::Free => {}
+        ArmHold::Joint(j, v) => a[j] = v,
+        ArmHold::Pose(q0, kp, kd) => {
+            let (q, qd, scale) = (env.sim().arm_q(), env.sim().arm_qd(), &env.config().controller.torque_scale);
+            for i in 0..GRIPPER {
+                a[i] = ((kp * (q0[i] - q[i]) - kd * qd[i]) / scale[i]).clamp(-1.0, 1.0);
+            }
+        }
     }
+    a
+}
+
+/// Runs `arm` with a fixed gripper command for `steps`; `Some(steps run)` if the physics diverged.
+fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     for t in 0..steps {
+        let a = hold_action(env, arm, gripper);
         if !step_or_unstable(env, &a)? {
             return Ok(Some(t0 + t + 1));
         }
@@ -121,21 +145,24 @@ fn hold(env: &mut TaskEnv, gripper: f64, joint: Option<(usize, f64)>, steps: usi
 /// Simulation errors other than instability.
 pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     for (gripper, steps, t0) in [(-1.0, s.settle_steps, 0), (1.0, s.close_steps, s.settle_steps)] {
-        if let Some(steps) = hold(env, gripper, None, steps, t0, hook)? {
+        if let Some(steps) = hold(env, gripper, ArmHold::Free, steps, t0, hook)? {
             return Ok(StageOutcome { success: false, steps, unstable: true });
         }
     }
     Ok(StageOutcome { success: env.quantities().grasping, steps: s.settle_steps + s.close_steps, unstable: false })
 }
 
-/// Scripted put: open, back away with one joint, then check the placed state.
+/// Scripted put: hold still (gripper closed), open, back away with one joint, then check the placed state.
 ///
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    let total = s.open_steps + s.retreat_steps;
-    let retreat = Some((s.retreat_joint - 1, s.retreat_action));
-    for (gripper, joint, steps, t0) in [(-1.0, None, s.open_steps, 0), (-1.0, retreat, s.retreat_steps, s.open_steps)] {
+    let total = s.settle_steps + s.open_steps + s.retreat_steps;
+    let retreat = ArmHold::Joint(s.retreat_joint - 1, s.retreat_action);
+    let still = if s.hold_kp > 0.0 || s.hold_kd > 0.0 { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
+    let opened = s.settle_steps + s.open_steps;
+    let phases = [(1.0, still, s.settle_steps, 0), (-1.0, still, s.open_steps, s.settle_steps), (-1.0, retreat, s.retreat_steps, opened)];
+    for (gripper, joint, steps, t0) in phases {
         if let Some(steps) = hold(env, gripper, joint, steps, t0, hook)? {
             return Ok(StageOutcome { success: false, steps, unstable: true });
         }

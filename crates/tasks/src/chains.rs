@@ -74,7 +74,7 @@ fn grasp() -> Skill {
 }
 
 fn put(check: PutCheck, xy_tolerance: f64, z_tolerance: f64) -> Skill {
-    Skill::Put(PutSkill { check, open_steps: 10, retreat_joint: 4, retreat_action: -0.5, retreat_steps: 10, xy_tolerance, z_tolerance })
+    Skill::Put(PutSkill { check, settle_steps: 0, hold_kp: 0.0, hold_kd: 0.0, open_steps: 10, retreat_joint: 4, retreat_action: -0.5, retreat_steps: 10, xy_tolerance, z_tolerance })
 }
 
 /// The default chain of `task`, with the paper's weights, targets and thresholds.
@@ -106,7 +106,7 @@ pub fn default_chain(task: TaskKind) -> Vec<StageConfig> {
                 stage("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
                 stage("grasp", grasp(), Closed),
                 // Eq. 11 / 20.
-                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None }), Closed),
+                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None }), Closed),
                 stage("put", put(PutCheck::Seated, 0.03, 0.05), Open),
             ]
         }

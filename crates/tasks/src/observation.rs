@@ -99,7 +99,7 @@ pub fn write(sim: &Simulation, q: &Quantities, difference_scale: f64, out: &mut 
             put(&sub(&ee.pos, &base.pos));
             put(&sub(&block.pos, &base.pos));
         }
-        Objects::Nut { nut, nut_rpy, handle_pos, peg_pos } => {
+        Objects::Nut { nut, nut_rpy, handle_pos, peg_pos, .. } => {
             put(&nut.pos);
             put(&nut.quat);
             put(&sub(&ee.pos, &nut.pos));

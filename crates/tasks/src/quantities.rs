@@ -51,6 +51,8 @@ pub enum Objects {
         handle_pos: [f64; 3],
         /// Peg P_p.
         peg_pos: [f64; 3],
+        /// Linear velocity of the nut centre, m/s (not observed; our assembly's at-rest test).
+        nut_vel: [f64; 3],
     },
 }
 
@@ -110,7 +112,9 @@ pub fn read(sim: &Simulation, objects: &ObjectHandles) -> Quantities {
             let nut = free_pose(sim, &h.nut);
             let nut_rpy = mat_to_rpy(&quat_to_mat(&nut.quat));
             let handle_pos = d.site_xpos()[h.handle_site];
-            (Objects::Nut { nut, nut_rpy, handle_pos, peg_pos: h.peg_pos }, pads_touch_any(sim, &h.nut.geoms))
+            let v = &d.qvel()[h.nut.dof..h.nut.dof + 3];
+            let nut_vel = [v[0], v[1], v[2]];
+            (Objects::Nut { nut, nut_rpy, handle_pos, peg_pos: h.peg_pos, nut_vel }, pads_touch_any(sim, &h.nut.geoms))
         }
     };
     Quantities { ee: end_effector(sim), objects, grasping, actuator_force_abs_sum: force_abs_sum(sim) }

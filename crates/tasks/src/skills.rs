@@ -116,6 +116,18 @@ pub struct AssembleSkill {
     /// paper's Eq. 20, position only). A square nut dropped over its peg seats only when roughly square to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub success_yaw: Option<f64>,
+    /// Weight of an added tilt term `k_tilt * (1 - cos tilt)`, tilt = angle between the nut's axis and the
+    /// vertical (our extension; default 0 = the paper's Eq. 11). A nut carried by its handle hangs tilted with
+    /// the hand, and one released more than about 0.5 rad tilted jams on the peg.
+    #[serde(default)]
+    pub k_tilt: f64,
+    /// Success also requires the nut's tilt below this, rad (our extension; default none = Eq. 20).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_tilt: Option<f64>,
+    /// Success also requires the nut's speed below this, m/s (our extension; default none = Eq. 20). A nut
+    /// released while still moving drifts by its speed times the fall time and catches the peg's rim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_speed: Option<f64>,
 }
 
 fn default_symmetry() -> f64 {
@@ -148,12 +160,23 @@ pub enum PutCheck {
     Seated,
 }
 
-/// Scripted put: open the gripper for `open_steps`, then drive one joint for `retreat_steps` to back away,
-/// then check the placed state.
+/// Scripted put: hold still for `settle_steps`, open the gripper for `open_steps`, then drive one joint for
+/// `retreat_steps` to back away, then check the placed state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PutSkill {
     pub check: PutCheck,
+    /// Control steps to hold the arm (zero torque on top of compensation; the joint damping brakes it) with
+    /// the gripper still closed before opening (our extension; default 0 = the paper's release at once). A
+    /// learned stage hands over on its first step in the success box, often still moving.
+    #[serde(default)]
+    pub settle_steps: usize,
+    /// Joint-space PD gains holding the arm at its hand-over pose while settling and opening, N m/rad and
+    /// N m s/rad (our extension; default 0 = zero torque, where the arm coasts on and sags).
+    #[serde(default)]
+    pub hold_kp: f64,
+    #[serde(default)]
+    pub hold_kd: f64,
     /// Steps with gripper action -1 (default 10).
     pub open_steps: usize,
     /// Joint (1-7) moved to back away (default 4, the elbow, whose negative action lifts the hand).
@@ -213,15 +236,16 @@ impl Skill {
                 thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])
             }
             Skill::Assemble(s) => {
-                cost("k/k_orientation/k_distance", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance])?;
+                cost("k/k_orientation/k_distance/k_tilt", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance, s.k_tilt])?;
                 thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])?;
-                thr("success_yaw", &s.success_yaw.map_or(vec![], |y| vec![y]))?;
+                thr("success_yaw/success_tilt/success_speed", &[s.success_yaw, s.success_tilt, s.success_speed].iter().flatten().copied().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
             Skill::Grasp(s) => ok(s.close_steps >= 1, "close_steps", "must be >= 1"),
             Skill::Put(s) => {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
+                ok([s.hold_kp, s.hold_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "hold_kp/hold_kd", "must be finite and >= 0")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }
@@ -290,12 +314,16 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             Some((r, dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq))
         }
         Skill::Assemble(s) => {
-            let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return None };
+            let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
             let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
             let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
             let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
+            let up = up_axis_cosine(&nut.quat);
             let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
-            Some((weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear, below(&e2, &s.success_sq) && square))
+            let level = s.success_tilt.is_none_or(|max| up > max.cos());
+            let still = s.success_speed.is_none_or(|max| nut_vel.iter().map(|v| v * v).sum::<f64>() < max * max);
+            let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up);
+            Some((r, below(&e2, &s.success_sq) && square && level && still))
         }
         Skill::Grasp(_) | Skill::Put(_) => None,
     }
@@ -305,6 +333,12 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
 /// z): -R_zz = 2 (x^2 + y^2) - 1.
 pub fn tool_down_cosine(quat: &[f64; 4]) -> f64 {
     2.0 * (quat[1] * quat[1] + quat[2] * quat[2]) - 1.0
+}
+
+/// Cosine of the angle between a body's z axis and world +z, from its quaternion (w, x, y, z):
+/// R_zz = 1 - 2 (x^2 + y^2).
+pub fn up_axis_cosine(quat: &[f64; 4]) -> f64 {
+    1.0 - 2.0 * (quat[1] * quat[1] + quat[2] * quat[2])
 }
 
 /// An angle reduced modulo `period` to [-period/2, period/2).

@@ -27,6 +27,7 @@ fn nut_q(ee_rpy: [f64; 3], nut_pos: [f64; 3], nut_yaw: f64) -> Quantities {
             nut_rpy: [0.0, 0.0, nut_yaw],
             handle_pos: [0.0; 3],
             peg_pos: [0.23, 0.10, 0.85],
+            nut_vel: [0.0; 3],
         },
         grasping: false,
         actuator_force_abs_sum: 0.0,
@@ -148,6 +149,41 @@ fn assembly_linear_cost_and_yaw_success_extensions() {
     assert!(over(PI / 2.0 + 0.1), "0.1 rad off square, modulo the quarter turn");
     assert!(!over(0.2), "0.2 rad > 0.15");
     assert!(!over(PI / 4.0), "diagonal");
+}
+
+#[test]
+fn assembly_nut_tilt_cost_and_level_success_extensions() {
+    let mut s = skill(TaskKind::NutRound, "assemble");
+    if let Skill::Assemble(a) = &mut s {
+        a.k_tilt = -2.0;
+        a.success_tilt = Some(0.3);
+    }
+    // The nut exactly at its target (the peg origin), pitched about x by `tilt`: 1 - cos tilt costs
+    // 2 (1 - cos 0.2) = 0.0398673 at 0.2 rad; 0.4 rad fails the 0.3 rad level test.
+    let tilted = |tilt: f64| {
+        let mut q = nut_q([0.0; 3], [0.23, 0.10, 0.85], 0.0);
+        if let Objects::Nut { nut, .. } = &mut q.objects {
+            nut.quat = [(tilt / 2.0).cos(), (tilt / 2.0).sin(), 0.0, 0.0];
+        }
+        evaluate(&s, &q).unwrap()
+    };
+    let (r, ok) = tilted(0.2);
+    assert_relative_eq!(r, -2.0 * (1.0 - 0.2f64.cos()), epsilon = 1e-12);
+    assert!(ok);
+    assert!(!tilted(0.4).1, "0.4 rad > 0.3");
+    assert_relative_eq!(tilted(0.0).0, 0.0, epsilon = 1e-15);
+    if let Skill::Assemble(a) = &mut s {
+        a.success_speed = Some(0.03);
+    }
+    let moving = |v: [f64; 3]| {
+        let mut q = nut_q([0.0; 3], [0.23, 0.10, 0.85], 0.0);
+        if let Objects::Nut { nut_vel, .. } = &mut q.objects {
+            *nut_vel = v;
+        }
+        evaluate(&s, &q).unwrap().1
+    };
+    assert!(moving([0.02, 0.0, -0.02]), "|v| = 0.028 m/s < 0.03");
+    assert!(!moving([0.03, 0.0, -0.01]), "|v| = 0.032 m/s");
 }
 
 #[test]

@@ -1,0 +1,112 @@
+//! Diagnostic: run a nut chain up to its assembly, then the assembly policy (the stage's exported policy, or
+//! the actor of its training checkpoint with `ckpt`), and print how each episode ended: the nut's offset
+//! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held.
+//! Usage: cargo run --release -p skillchain-pipeline --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
+//! (`v`: trace every step of the put without retreat)
+use skillchain_pipeline::rollout::{run_chain, run_learned, run_put, StageLimits};
+use skillchain_pipeline::store::{load_policies, stage_dir};
+use skillchain_rl::{Policy, Trainer};
+use skillchain_tasks::quantities::Objects;
+use skillchain_tasks::skills::{symmetric_angle, PutSkill, Skill};
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::PathBuf;
+
+mod common;
+
+/// Seated puts per variant label.
+static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec::new());
+
+/// From the assembled state, runs the put as configured and without its retreat, and prints where the nut
+/// ended relative to its peg.
+fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
+    let Skill::Put(base) = put else { panic!("put stage") };
+    let before = env.snapshot();
+    let pd = |settle, kp, kd| PutSkill { settle_steps: settle, hold_kp: kp, hold_kd: kd, ..base.clone() };
+    let variants = [
+        ("as configured", base.clone()),
+        ("no retreat", PutSkill { retreat_steps: 0, ..base.clone() }),
+        ("PD 100/10 while opening", pd(0, 100.0, 10.0)),
+        ("PD 100/10, settle 3", pd(3, 100.0, 10.0)),
+        ("PD 300/20, settle 3", pd(3, 300.0, 20.0)),
+        ("PD 30/5, settle 3", pd(3, 30.0, 5.0)),
+    ];
+    for (label, p) in variants {
+        env.restore(&before).unwrap();
+        let trace = std::env::args().nth(5).is_some_and(|a| a == "v") && label == "no retreat";
+        let o = run_put(env, &p, &mut |en, t| {
+            if trace {
+                let q = en.quantities();
+                let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
+                let d = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i]));
+                let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
+                println!("    t {t}: nut - peg {d:?} mm, roll/pitch {tilt:?}, contacts {:?}", common::contact_names(en, "nut"));
+            }
+        })
+        .unwrap();
+        let q = env.quantities();
+        let Objects::Nut { nut, peg_pos, .. } = &q.objects else { return };
+        let d = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i]));
+        println!("  episode {e} put {label}: seated {}, nut - peg {d:?} mm, contacts {:?}", o.success, common::contact_names(env, "nut"));
+        let mut seated = SEATED.lock().unwrap();
+        match seated.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, n)) => *n += o.success as usize,
+            None => seated.push((label, o.success as usize)),
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let dir = PathBuf::from(&args[1]);
+    let task: TaskKind = args[2].parse().unwrap();
+    let episodes: u64 = args[3].parse().unwrap();
+    let (cfg, k) = common::load_run(&dir, task, "assemble");
+    let stages = cfg.chains.of(task);
+    let mut policies = load_policies(&dir, task, stages, k, 0).unwrap();
+    let mut policy = if args.get(4).is_some_and(|a| a == "ckpt") {
+        let trainer = Trainer::load_checkpoint(&stage_dir(&dir, "assemble").join("checkpoint")).unwrap();
+        let tmp = std::env::temp_dir().join("probe_assemble_policy.safetensors");
+        trainer.agent().export_policy(&tmp).unwrap();
+        Policy::load(&tmp, 0).unwrap()
+    } else {
+        Policy::load(&stage_dir(&dir, "assemble").join("policy.safetensors"), 0).unwrap()
+    };
+    let Skill::Assemble(s) = &stages[k].skill else { panic!("assemble stage") };
+    let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
+    let limits = StageLimits::of(&cfg.training);
+    let (mut reached, mut ok) = (0, 0);
+    for e in 0..episodes {
+        env.reset(5000 + e);
+        let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();
+        if out.len() < k || !out.iter().all(|o| o.success) {
+            continue;
+        }
+        reached += 1;
+        let mut lost: Option<(usize, Vec<String>, [f64; 3])> = None;
+        let o = run_learned(&mut env, &stages[k], &mut policy, limits.horizon, true, &mut |en, t| {
+            if lost.is_none() && !en.quantities().grasping {
+                let q = en.quantities();
+                let Objects::Nut { nut, .. } = &q.objects else { return };
+                lost = Some((t, common::contact_names(en, "nut"), common::mm(nut.pos)));
+            }
+        })
+        .unwrap();
+        if let Some((t, contacts, pos)) = &lost {
+            println!("  episode {e}: grasp lost at step {t}, nut at {pos:?} mm, nut contacts {contacts:?}");
+        }
+        ok += o.success as usize;
+        let q = env.quantities();
+        let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { panic!("nut task") };
+        let err = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i] - s.offset[i]));
+        let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
+        let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
+        println!("episode {e}: success {} steps {} nut - target {err:?} mm, dyaw {dyaw:+.2}, roll/pitch {tilt:?}, grasping {}", o.success, o.steps, q.grasping);
+        if o.success {
+            try_puts(&mut env, &stages[k + 1].skill, e);
+        }
+    }
+    println!("{ok}/{reached} assembled");
+    for (label, n) in SEATED.lock().unwrap().iter() {
+        println!("put {label}: seated {n}/{ok}");
+    }
+}
