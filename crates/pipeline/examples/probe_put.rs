@@ -13,13 +13,15 @@ mod common;
 
 /// A put variant: a label and what it changes in the run's put stage.
 type Variant = (&'static str, fn(&mut PutSkill));
-const VARIANTS: [Variant; 6] = [
+const VARIANTS: [Variant; 8] = [
     ("as configured", |_| {}),
     ("no retreat", |p| p.retreat_steps = 0),
     ("open 20 steps", |p| p.open_steps = 20),
     ("retreat joint 2, xy tolerance 0.025", |p| (p.retreat_joint, p.xy_tolerance) = (2, 0.025)),
     ("retreat joint 2 at -0.5", |p| p.retreat_joint = 2),
     ("xy tolerance 0.025", |p| p.xy_tolerance = 0.025),
+    ("PD 100/10 while opening", |p| (p.hold_kp, p.hold_kd) = (100.0, 10.0)),
+    ("PD 100/10, settle 3", |p| (p.settle_steps, p.hold_kp, p.hold_kd) = (3, 100.0, 10.0)),
 ];
 
 fn variant(base: &PutSkill, (_, change): Variant) -> PutSkill {

@@ -25,7 +25,7 @@ fn main() {
         if before.len() < k || !before.iter().all(|o| o.success) {
             continue;
         }
-        let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, false, &mut |_, _| {}).unwrap();
+        let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, true, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
