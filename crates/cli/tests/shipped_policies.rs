@@ -5,15 +5,18 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain. Floors are
-/// modest (RESULTS.md has the full evaluations: door chain 97.25 %; the stack and nut chains are shipped
-/// part-trained, so only their first stages have floors).
+/// modest (RESULTS.md has the full 4 x 500 evaluations: door chain 98.6 %, stack 72.5 %, nut-round 30 %;
+/// nut-square is shipped without an assembly policy, so only its first stages have floors).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.8),
     ("door", "pull", 0.8),
     ("door", "chain", 0.7),
-    ("stack", "reach-above", 0.5),
+    ("stack", "reach-above", 0.7),
+    ("stack", "reach-over", 0.7),
+    ("stack", "chain", 0.4),
     ("nut-round", "reach-above", 0.7),
     ("nut-round", "align", 0.7),
+    ("nut-round", "assemble", 0.5),
     ("nut-square", "reach-above", 0.7),
 ];
 
