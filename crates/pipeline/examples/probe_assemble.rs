@@ -2,7 +2,7 @@
 //! the actor of its training checkpoint with `ckpt`), and print how each episode ended: the nut's offset
 //! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
-//! (`v`: trace every step of the put without retreat)
+//! (`v`: trace every step of the put as configured)
 use skillchain_pipeline::rollout::{run_chain, run_learned, run_put, StageLimits};
 use skillchain_pipeline::store::{load_policies, stage_dir};
 use skillchain_rl::{Policy, Trainer};
@@ -24,15 +24,14 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
     let pd = |settle, kp, kd| PutSkill { settle_steps: settle, hold_kp: kp, hold_kd: kd, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("no retreat", PutSkill { retreat_steps: 0, ..base.clone() }),
-        ("PD 100/10 while opening", pd(0, 100.0, 10.0)),
-        ("PD 100/10, settle 3", pd(3, 100.0, 10.0)),
-        ("PD 300/20, settle 3", pd(3, 300.0, 20.0)),
-        ("PD 30/5, settle 3", pd(3, 30.0, 5.0)),
+        ("PD 1000/10 while opening", pd(0, 1000.0, 10.0)),
+        ("PD 1000/3 while opening", pd(0, 1000.0, 3.0)),
+        ("PD 3000/10 while opening", pd(0, 3000.0, 10.0)),
+        ("P 1000 while opening", pd(0, 1000.0, 0.0)),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();
-        let trace = std::env::args().nth(5).is_some_and(|a| a == "v") && label == "no retreat";
+        let trace = std::env::args().nth(5).is_some_and(|a| a == "v") && label == "as configured";
         let o = run_put(env, &p, &mut |en, t| {
             if trace {
                 let q = en.quantities();

@@ -21,7 +21,7 @@ const VARIANTS: [Variant; 8] = [
     ("retreat joint 2 at -0.5", |p| p.retreat_joint = 2),
     ("xy tolerance 0.025", |p| p.xy_tolerance = 0.025),
     ("PD 100/10 while opening", |p| (p.hold_kp, p.hold_kd) = (100.0, 10.0)),
-    ("PD 100/10, settle 3", |p| (p.settle_steps, p.hold_kp, p.hold_kd) = (3, 100.0, 10.0)),
+    ("PD 1000/10 while opening", |p| (p.hold_kp, p.hold_kd) = (1000.0, 10.0)),
 ];
 
 fn variant(base: &PutSkill, (_, change): Variant) -> PutSkill {
