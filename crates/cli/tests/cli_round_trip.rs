@@ -84,6 +84,23 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
 }
 
 #[test]
+fn resuming_keeps_a_finished_stage_that_has_no_checkpoint() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path());
+    let run_dir = tmp.path().join("run");
+    train(&config, &run_dir, "4", false);
+    // As when shipped policies are copied into a run directory: policy, CSV and summary, no checkpoint.
+    std::fs::remove_dir_all(run_dir.join("reach/checkpoint")).unwrap();
+    let files = ["reach/policy.safetensors", "reach/train.csv", "reach/summary.json"];
+    let before: Vec<Vec<u8>> = files.iter().map(|f| std::fs::read(run_dir.join(f)).unwrap()).collect();
+    train(&config, &run_dir, "6", true);
+    for (f, old) in files.iter().zip(&before) {
+        assert_eq!(&std::fs::read(run_dir.join(f)).unwrap(), old, "{f} was rewritten");
+    }
+    assert!(!run_dir.join("reach/checkpoint").exists(), "the stage was retrained");
+}
+
+#[test]
 fn resumed_training_equals_uninterrupted_training_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
     let config = write_config(tmp.path());

@@ -109,6 +109,10 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let dir = stage_dir(req.run_dir, &stage.name);
     let ckpt = dir.join("checkpoint");
     let csv = dir.join("train.csv");
+    if let Some(done) = completed_without_checkpoint(req.resume, &dir, &ckpt) {
+        tracing::info!(stage = %stage.name, "finished stage without a checkpoint (e.g. shipped policies): kept as it is");
+        return Ok(done);
+    }
     let (mut senv, pool_size, pool_attempts) = build_stage_env(req, seed)?;
     // The configuration this stage was trained with (the run's config.toml holds the latest stage's).
     write_atomic(&dir.join(crate::store::CONFIG_FILE), req.cfg.to_toml().as_bytes())?;
@@ -156,6 +160,15 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)
+}
+
+/// When resuming, a stage with a readable `summary.json` and a policy but no checkpoint (a copied or shipped
+/// stage) is finished: retraining it from scratch would overwrite its policy and CSV.
+fn completed_without_checkpoint(resume: bool, dir: &Path, ckpt: &Path) -> Option<StageSummary> {
+    if !resume || ckpt.join(skillchain_rl::CHECKPOINT_FILE).exists() || !dir.join(POLICY_FILE).exists() {
+        return None;
+    }
+    serde_json::from_slice(&std::fs::read(dir.join("summary.json")).ok()?).ok()
 }
 
 fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
