@@ -3,7 +3,7 @@
 //! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
 //! (`v`: trace every step of the put as configured)
-use skillchain_pipeline::rollout::{run_chain, run_learned, run_put, StageLimits};
+use skillchain_pipeline::rollout::{run_learned, run_put, StageLimits};
 use skillchain_pipeline::store::{load_policies, stage_dir};
 use skillchain_rl::{Policy, Trainer};
 use skillchain_tasks::quantities::Objects;
@@ -76,8 +76,7 @@ fn main() {
     let (mut reached, mut ok) = (0, 0);
     for e in 0..episodes {
         env.reset(5000 + e);
-        let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();
-        if out.len() < k || !out.iter().all(|o| o.success) {
+        if !common::reaches_stage(&mut env, stages, &mut policies, k, limits) {
             continue;
         }
         reached += 1;

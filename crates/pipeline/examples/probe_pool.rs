@@ -29,10 +29,10 @@ fn main() {
     for e in 0..episodes {
         if let (true, Some(g)) = (e < 8, grasp) {
             env.reset(9000 + e);
-            let out = run_chain(&mut env, stages, &mut policies, g, limits, &mut |_, _, _| {}).unwrap();
+            let ok = common::reaches_stage(&mut env, stages, &mut policies, g, limits);
             let (q, m) = (env.quantities(), env.sim().grip_mat());
             let r2 = |v: f64| (v * 100.0).round() / 100.0;
-            println!("episode {e}: before grasp ok {} rpy {:?} tool z axis {:?}", out.iter().all(|o| o.success), q.ee.rpy.map(r2), [m[2], m[5], m[8]].map(r2));
+            println!("episode {e}: before grasp ok {ok} rpy {:?} tool z axis {:?}", q.ee.rpy.map(r2), [m[2], m[5], m[8]].map(r2));
         }
         env.reset(9000 + e);
         let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();

@@ -2,7 +2,7 @@
 //! (restored from a snapshot) and count how often each stacks cube A on B.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes> [v]
 //! (`v`: print where cube A ended after each variant; `vv`: also trace every step of the first variant)
-use skillchain_pipeline::rollout::{run_chain, run_put, StageLimits};
+use skillchain_pipeline::rollout::{run_put, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::skills::{PutSkill, Skill};
@@ -55,8 +55,7 @@ fn main() {
     let (mut tried, mut stacked) = (0, [0usize; VARIANTS.len()]);
     for e in 0..episodes {
         env.reset(7000 + e);
-        let out = run_chain(&mut env, stages, &mut policies, put, limits, &mut |_, _, _| {}).unwrap();
-        if out.len() < put || !out.iter().all(|o| o.success) {
+        if !common::reaches_stage(&mut env, stages, &mut policies, put, limits) {
             continue;
         }
         tried += 1;

@@ -1,7 +1,7 @@
 //! Diagnostic: run a chain up to a trained reach stage, then the reach for its full horizon, and print the
 //! final per-axis errors (m) to its target and whether the object is still held.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
-use skillchain_pipeline::rollout::{run_chain, run_learned, StageLimits};
+use skillchain_pipeline::rollout::{run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::{reach_point, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
@@ -21,8 +21,7 @@ fn main() {
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     for e in 0..episodes {
         env.reset(1000 + e);
-        let before = run_chain(&mut env, stages, &mut policies, k, StageLimits::of(&cfg.training), &mut |_, _, _| {}).unwrap();
-        if before.len() < k || !before.iter().all(|o| o.success) {
+        if !common::reaches_stage(&mut env, stages, &mut policies, k, StageLimits::of(&cfg.training)) {
             continue;
         }
         let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, true, &mut |_, _| {}).unwrap();

@@ -162,8 +162,8 @@ pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEn
     let still = if s.hold_kp > 0.0 || s.hold_kd > 0.0 { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
     let opened = s.settle_steps + s.open_steps;
     let phases = [(1.0, still, s.settle_steps, 0), (-1.0, still, s.open_steps, s.settle_steps), (-1.0, retreat, s.retreat_steps, opened)];
-    for (gripper, joint, steps, t0) in phases {
-        if let Some(steps) = hold(env, gripper, joint, steps, t0, hook)? {
+    for (gripper, arm, steps, t0) in phases {
+        if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {
             return Ok(StageOutcome { success: false, steps, unstable: true });
         }
     }

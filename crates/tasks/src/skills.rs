@@ -268,6 +268,11 @@ fn weighted(k: &[f64; 3], e2: &[f64; 3]) -> f64 {
     k[0] * e2[0] + k[1] * e2[1] + k[2] * e2[2]
 }
 
+/// Euclidean distance from per-axis squared errors.
+fn distance(e2: &[f64; 3]) -> f64 {
+    (e2[0] + e2[1] + e2[2]).sqrt()
+}
+
 fn below(e2: &[f64; 3], thr: &[f64; 3]) -> bool {
     (0..3).all(|i| e2[i] < thr[i])
 }
@@ -296,7 +301,7 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
         Skill::Reach(s) => {
             let t = reach_point(s.target, &s.offset, q)?;
             let e2 = sq_errors(&q.ee.pos, &t);
-            let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
+            let linear = s.k_distance * distance(&e2);
             let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
             Some((weighted(&s.k, &e2) + linear + tilt, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
         }
@@ -317,7 +322,7 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
             let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
             let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
-            let linear = s.k_distance * (e2[0] + e2[1] + e2[2]).sqrt();
+            let linear = s.k_distance * distance(&e2);
             let up = up_axis_cosine(&nut.quat);
             let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
             let level = s.success_tilt.is_none_or(|max| up > max.cos());
@@ -330,9 +335,9 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
 }
 
 /// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,
-/// z): -R_zz = 2 (x^2 + y^2) - 1.
+/// z): -R_zz.
 pub fn tool_down_cosine(quat: &[f64; 4]) -> f64 {
-    2.0 * (quat[1] * quat[1] + quat[2] * quat[2]) - 1.0
+    -up_axis_cosine(quat)
 }
 
 /// Cosine of the angle between a body's z axis and world +z, from its quaternion (w, x, y, z):

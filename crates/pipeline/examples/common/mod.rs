@@ -1,8 +1,10 @@
 //! Shared set-up of the diagnostic examples: a run's stored configuration, stage lookup, contact names.
 #![allow(dead_code)]
 use mujoco_rs::prelude::MjtObjBase;
+use skillchain_pipeline::rollout::{run_chain, ChainPolicies, StageLimits};
 use skillchain_pipeline::store::stored_config;
 use skillchain_pipeline::RunConfig;
+use skillchain_tasks::chains::StageConfig;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
 
@@ -19,6 +21,13 @@ pub fn contact_names(env: &TaskEnv, filter: &str) -> Vec<String> {
     let name = |g: i32| m.id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize).unwrap_or("?").to_string();
     let n = d.ffi().ncon as usize;
     d.contact()[..n].iter().map(|c| format!("{}-{}", name(c.geom1), name(c.geom2))).filter(|s| s.contains(filter)).collect()
+}
+
+/// Runs `stages[..k]` from the env's current state; true if every one of them succeeded (the state then
+/// hands over to stage `k`).
+pub fn reaches_stage(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut ChainPolicies, k: usize, limits: StageLimits) -> bool {
+    let out = run_chain(env, stages, policies, k, limits, &mut |_, _, _| {}).expect("chain runs");
+    out.len() == k && out.iter().all(|o| o.success)
 }
 
 /// Metres to whole millimetres, for printing.
