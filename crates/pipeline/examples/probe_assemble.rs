@@ -21,31 +21,34 @@ static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec:
 fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
-    let pd = |settle, kp, kd| PutSkill { settle_steps: settle, hold_kp: kp, hold_kd: kd, ..base.clone() };
+    let lowered = |distance, steps| PutSkill { lower_distance: distance, lower_steps: steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("PD 1000/10 while opening", pd(0, 1000.0, 10.0)),
-        ("PD 1000/3 while opening", pd(0, 1000.0, 3.0)),
-        ("PD 3000/10 while opening", pd(0, 3000.0, 10.0)),
-        ("P 1000 while opening", pd(0, 1000.0, 0.0)),
+        ("lower 6 cm in 40", lowered(0.06, 40)),
+        ("lower 9 cm in 60", lowered(0.09, 60)),
+        ("lower 12 cm in 40", lowered(0.12, 40)),
+        ("lower 12 cm in 80", lowered(0.12, 80)),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();
-        let trace = std::env::args().nth(5).is_some_and(|a| a == "v") && label == "as configured";
+        let trace = std::env::args().nth(5).is_some_and(|a| a == "v") && label.contains(std::env::args().nth(6).as_deref().unwrap_or("-"));
         let o = run_put(env, &p, &mut |en, t| {
             if trace {
                 let q = en.quantities();
                 let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
                 let d = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i]));
                 let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
-                println!("    t {t}: nut - peg {d:?} mm, roll/pitch {tilt:?}, contacts {:?}", common::contact_names(en, "nut"));
+                let g = common::mm([0, 1, 2].map(|i| q.ee.pos[i] - peg_pos[i]));
+                let yaw = (nut_rpy[2] * 100.0).round() / 100.0;
+                println!("    t {t}: nut - peg {d:?} mm, grip - peg {g:?}, roll/pitch {tilt:?} yaw {yaw}, contacts {:?}", common::contact_names(en, "nut").len());
             }
         })
         .unwrap();
         let q = env.quantities();
-        let Objects::Nut { nut, peg_pos, .. } = &q.objects else { return };
+        let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
         let d = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i]));
-        println!("  episode {e} put {label}: seated {}, nut - peg {d:?} mm, contacts {:?}", o.success, common::contact_names(env, "nut"));
+        let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
+        println!("  episode {e} put {label}: seated {}, nut - peg {d:?} mm, roll/pitch {tilt:?}, contacts {:?}", o.success, common::contact_names(env, "nut"));
         let mut seated = SEATED.lock().unwrap();
         match seated.iter_mut().find(|(l, _)| *l == label) {
             Some((_, n)) => *n += o.success as usize,

@@ -1,7 +1,7 @@
 //! Running stages: a learned policy acting deterministically, or the scripted grasp and put; and whole
 //! chains stage after stage, each starting from the state the previous one ended in.
 use skillchain_rl::Policy;
-use skillchain_sim::SimError;
+use skillchain_sim::{ik, JointImpedance, SimError};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::skills::{evaluate, put_success, GraspSkill, PutSkill, Skill};
@@ -139,6 +139,28 @@ fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, 
     Ok(None)
 }
 
+/// The put's lowering: the grip site follows a vertical line `lower_distance` long at a constant rate over
+/// `lower_steps`, gripper closed, each step's joint target one damped least-squares IK step from the
+/// current pose to the line (orientation kept), tracked by the joint impedance `lower_kp`/`lower_kd`
+/// evaluated every substep; `Some(steps run)` if the physics diverged.
+fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
+    for t in 0..s.lower_steps {
+        let depth = s.lower_distance * (t + 1) as f64 / s.lower_steps as f64;
+        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&orientation, &env.sim().grip_mat()));
+        let twist = [start[0] - p[0], start[1] - p[1], start[2] - depth - p[2], rot[0], rot[1], rot[2]];
+        let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
+        let target = std::array::from_fn(|i| q[i] + dq[i]);
+        match env.step_impedance(JointImpedance { target, kp: s.lower_kp, kd: s.lower_kd }, 1.0) {
+            Ok(()) => {}
+            Err(SimError::Unstable { .. }) => return Ok(Some(t0 + t + 1)),
+            Err(e) => return Err(e),
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
 /// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
 ///
 /// # Errors
@@ -152,19 +174,27 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     Ok(StageOutcome { success: env.quantities().grasping, steps: s.settle_steps + s.close_steps, unstable: false })
 }
 
-/// Scripted put: hold still (gripper closed), open, back away with one joint, then check the placed state.
+/// Scripted put: hold still (gripper closed), lower straight down, open, back away with one joint, then
+/// check the placed state.
 ///
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    let total = s.settle_steps + s.open_steps + s.retreat_steps;
+    let total = s.settle_steps + s.lower_steps + s.open_steps + s.retreat_steps;
+    let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
+    let held = s.hold_kp > 0.0 || s.hold_kd > 0.0;
+    let still = |env: &TaskEnv| if held { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
+    if let Some(steps) = hold(env, 1.0, still(env), s.settle_steps, 0, hook)? {
+        return unstable(steps);
+    }
+    if let Some(steps) = lower(env, s, s.settle_steps, hook)? {
+        return unstable(steps);
+    }
+    let (lowered, opened) = (s.settle_steps + s.lower_steps, s.settle_steps + s.lower_steps + s.open_steps);
     let retreat = ArmHold::Joint(s.retreat_joint - 1, s.retreat_action);
-    let still = if s.hold_kp > 0.0 || s.hold_kd > 0.0 { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
-    let opened = s.settle_steps + s.open_steps;
-    let phases = [(1.0, still, s.settle_steps, 0), (-1.0, still, s.open_steps, s.settle_steps), (-1.0, retreat, s.retreat_steps, opened)];
-    for (gripper, arm, steps, t0) in phases {
+    for (gripper, arm, steps, t0) in [(-1.0, still(env), s.open_steps, lowered), (-1.0, retreat, s.retreat_steps, opened)] {
         if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {
-            return Ok(StageOutcome { success: false, steps, unstable: true });
+            return unstable(steps);
         }
     }
     let (table_z, halves) = match env.objects() {

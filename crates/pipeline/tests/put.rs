@@ -40,3 +40,25 @@ fn settle_steps_come_before_opening_and_count_in_the_put() {
     let (_, steps) = arm_travel(&put);
     assert_eq!(steps, 3 + put.open_steps + 2);
 }
+
+#[test]
+fn lowering_moves_the_hand_straight_down_by_the_configured_distance() {
+    let put = PutSkill { lower_distance: 0.05, lower_steps: 20, lower_kp: 1000.0, lower_kd: 40.0, open_steps: 0, ..stack_put() };
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    env.reset(3);
+    let (p0, z0) = (env.sim().grip_pos(), env.sim().grip_mat()[8]);
+    let out = run_put(&mut env, &put, &mut |_, _| {}).unwrap();
+    let (p1, z1) = (env.sim().grip_pos(), env.sim().grip_mat()[8]);
+    assert_eq!(out.steps, 20);
+    assert!((p0[2] - p1[2] - 0.05).abs() < 0.004, "lowered {} m", p0[2] - p1[2]);
+    assert!(((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt() < 0.003, "xy drift");
+    assert!((z1 - z0).abs() < 0.01, "the hand's orientation is kept");
+}
+
+#[test]
+fn lowering_without_stiffness_is_refused_by_validation() {
+    let put = PutSkill { lower_distance: 0.05, lower_steps: 20, ..stack_put() };
+    let err = Skill::Put(put.clone()).validate().unwrap_err();
+    assert!(err.contains("lower_kp"), "{err}");
+    assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
+}

@@ -34,11 +34,24 @@ impl Default for ControllerConfig {
     }
 }
 
+/// Joint-space impedance that replaces an action's torques for one control step and is evaluated at every
+/// substep (scripted phases only: a PD latched once per 50 ms control step rings on the light wrist
+/// joints). Torque = kp (target - q) - kd qd, plus bias compensation, clipped to the torque limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointImpedance {
+    pub target: [f64; ARM_DOF],
+    /// Stiffness, N.m/rad.
+    pub kp: f64,
+    /// Damping, N.m.s/rad.
+    pub kd: f64,
+}
+
 /// Applies one action's torques and gripper command. Holds the gripper target (part of the state snapshot).
 #[derive(Debug, Clone)]
 pub struct TorqueController {
     config: ControllerConfig,
     torque: [f64; ARM_DOF],
+    impedance: Option<JointImpedance>,
     /// Current finger-opening target in m.
     pub gripper_target: f64,
 }
@@ -47,7 +60,7 @@ impl TorqueController {
     /// A controller holding the gripper fully open.
     pub fn new(config: ControllerConfig) -> Self {
         let gripper_target = config.max_finger_opening;
-        Self { config, torque: [0.0; ARM_DOF], gripper_target }
+        Self { config, torque: [0.0; ARM_DOF], impedance: None, gripper_target }
     }
 
     /// The parameters in use.
@@ -60,18 +73,34 @@ impl TorqueController {
         for ((torque, scale), a) in self.torque.iter_mut().zip(&self.config.torque_scale).zip(action) {
             *torque = scale * a;
         }
-        let target = self.gripper_target - self.config.gripper_rate * action[ARM_DOF];
+        self.impedance = None;
+        self.move_gripper(action[ARM_DOF]);
+    }
+
+    /// Latches a joint impedance for the coming substeps instead of action torques, and a gripper action.
+    pub fn set_impedance(&mut self, impedance: JointImpedance, gripper_action: f64) {
+        self.impedance = Some(impedance);
+        self.move_gripper(gripper_action);
+    }
+
+    fn move_gripper(&mut self, action: f64) {
+        let target = self.gripper_target - self.config.gripper_rate * action;
         self.gripper_target = target.clamp(0.0, self.config.max_finger_opening);
     }
 
-    /// The controls of one substep, after `mj_step1` has computed `qfrc_bias`: seven arm torques (clipped to
-    /// the torque limits) then the two finger targets, in the order of the handles' actuator ids.
-    pub fn substep_ctrl(&self, handles: &PandaHandles, qfrc_bias: &[f64]) -> [f64; ARM_DOF + 2] {
+    /// The controls of one substep, after `mj_step1` has computed `qfrc_bias` (`qpos`, `qvel`: the state's):
+    /// seven arm torques (clipped to the torque limits) then the two finger targets, in the order of the
+    /// handles' actuator ids.
+    pub fn substep_ctrl(&self, handles: &PandaHandles, qfrc_bias: &[f64], qpos: &[f64], qvel: &[f64]) -> [f64; ARM_DOF + 2] {
         let mut out = [self.gripper_target; ARM_DOF + 2];
         for i in 0..ARM_DOF {
             let bias = if self.config.bias_compensation { qfrc_bias[handles.arm_dof[i]] } else { 0.0 };
+            let torque = match &self.impedance {
+                Some(imp) => imp.kp * (imp.target[i] - qpos[handles.arm_qpos[i]]) - imp.kd * qvel[handles.arm_dof[i]],
+                None => self.torque[i],
+            };
             let [lo, hi] = handles.arm_ctrlrange[i];
-            out[i] = (self.torque[i] + bias).clamp(lo, hi);
+            out[i] = (torque + bias).clamp(lo, hi);
         }
         out
     }

@@ -5,13 +5,14 @@
 pub mod assets;
 pub mod controller;
 pub mod error;
+pub mod ik;
 pub mod math;
 pub mod panda;
 pub mod render;
 pub mod simulation;
 pub mod state;
 
-pub use controller::{ControllerConfig, TorqueController};
+pub use controller::{ControllerConfig, JointImpedance, TorqueController};
 pub use error::SimError;
 pub use panda::PandaHandles;
 pub use simulation::Simulation;

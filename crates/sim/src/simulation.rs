@@ -1,7 +1,7 @@
 //! One MuJoCo scene with the Panda and its torque controller: step at control rate, query task quantities,
 //! snapshot and restore.
 use crate::assets::{compile_scene, MjcfFile};
-use crate::controller::{ControllerConfig, TorqueController};
+use crate::controller::{ControllerConfig, JointImpedance, TorqueController};
 use crate::error::SimError;
 use crate::panda::{lookup, PandaHandles, ARM_DOF};
 use crate::state::SimState;
@@ -98,9 +98,28 @@ impl Simulation {
     pub fn step(&mut self, action: &[f64]) -> Result<(), SimError> {
         let action = Self::checked_action(action)?;
         self.controller.set_action(&action);
+        self.run_substeps()
+    }
+
+    /// One control step under a joint impedance (evaluated every substep) and a gripper action, for scripted
+    /// phases.
+    ///
+    /// # Errors
+    /// A non-finite target, gain or gripper action ([`SimError::NonFiniteAction`], indexed target, kp, kd,
+    /// gripper), or [`SimError::Unstable`].
+    pub fn step_impedance(&mut self, impedance: JointImpedance, gripper_action: f64) -> Result<(), SimError> {
+        let values: Vec<f64> = impedance.target.iter().chain(&[impedance.kp, impedance.kd, gripper_action]).copied().collect();
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFiniteAction { index, value: values[index] });
+        }
+        self.controller.set_impedance(impedance, gripper_action.clamp(-1.0, 1.0));
+        self.run_substeps()
+    }
+
+    fn run_substeps(&mut self) -> Result<(), SimError> {
         for _ in 0..self.substeps {
             self.data.step1();
-            let values = self.controller.substep_ctrl(&self.handles, self.data.qfrc_bias());
+            let values = self.controller.substep_ctrl(&self.handles, self.data.qfrc_bias(), self.data.qpos(), self.data.qvel());
             let ids = self.handles.arm_actuator.iter().chain(&self.handles.finger_actuator);
             let ctrl = self.data.ctrl_mut();
             for (&id, v) in ids.zip(values) {
@@ -183,6 +202,15 @@ impl Simulation {
     /// Row-major orientation matrix of the grip site.
     pub fn grip_mat(&self) -> [f64; 9] {
         self.data.site_xmat()[self.handles.grip_site]
+    }
+    /// Jacobian of the grip site over the arm joints (linear rows, then angular), at the current state.
+    pub fn grip_jacobian(&self) -> crate::ik::ArmJacobian {
+        let (jp, jr) = self.data.jac_site(true, true, self.handles.grip_site);
+        let nv = self.model().ffi().nv as usize;
+        std::array::from_fn(|r| {
+            let (m, row) = if r < 3 { (&jp, r) } else { (&jr, r - 3) };
+            std::array::from_fn(|j| m[row * nv + self.handles.arm_dof[j]])
+        })
     }
     /// Arm joint angles.
     pub fn arm_q(&self) -> [f64; ARM_DOF] {

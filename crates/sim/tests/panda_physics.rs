@@ -163,3 +163,47 @@ fn forward_kinematics_matches_published_dh_within_a_millimetre() {
         assert!(err < 1e-3, "FK error {err} m at q = {q:?}");
     }
 }
+
+#[test]
+fn grip_jacobian_matches_finite_differences_of_the_grip_pose() {
+    let sim = sim_at(&HOME);
+    let (jac, p0, r0) = (sim.grip_jacobian(), sim.grip_pos(), sim.grip_mat());
+    let eps = 1e-6;
+    for k in 0..7 {
+        let mut q = HOME;
+        q[k] += eps;
+        let moved = sim_at(&q);
+        let (p, r) = (moved.grip_pos(), moved.grip_mat());
+        let rot = skillchain_sim::ik::rotation_error(&r, &r0);
+        for i in 0..3 {
+            assert!(((p[i] - p0[i]) / eps - jac[i][k]).abs() < 1e-4, "linear row {i}, joint {k}");
+            assert!((rot[i] / eps - jac[3 + i][k]).abs() < 1e-4, "angular row {i}, joint {k}");
+        }
+    }
+}
+
+#[test]
+fn a_damped_least_squares_step_moves_the_grip_straight_down() {
+    let sim = sim_at(&HOME);
+    let dq = skillchain_sim::ik::dls_step(&sim.grip_jacobian(), &[0.0, 0.0, -0.005, 0.0, 0.0, 0.0], 1e-3);
+    let moved = sim_at(&std::array::from_fn(|k| HOME[k] + dq[k]));
+    let (p0, p) = (sim.grip_pos(), moved.grip_pos());
+    assert!((p[2] - p0[2] + 0.005).abs() < 2e-4, "dz {}", p[2] - p0[2]);
+    assert!(dist([p[0], p[1], 0.0], [p0[0], p0[1], 0.0]) < 2e-4);
+}
+
+#[test]
+fn joint_impedance_brings_the_arm_to_its_target_and_rejects_nan() {
+    use skillchain_sim::{JointImpedance, SimError};
+    let mut sim = sim_at(&HOME);
+    let mut target = HOME;
+    target[3] += 0.1;
+    target[5] -= 0.1;
+    for _ in 0..20 {
+        sim.step_impedance(JointImpedance { target, kp: 1000.0, kd: 40.0 }, 0.0).unwrap();
+    }
+    let q = sim.arm_q();
+    assert!((0..7).all(|i| (q[i] - target[i]).abs() < 0.005), "q {q:?} vs target {target:?}");
+    let bad = JointImpedance { target, kp: f64::NAN, kd: 40.0 };
+    assert!(matches!(sim.step_impedance(bad, 0.0), Err(SimError::NonFiniteAction { index: 7, .. })));
+}

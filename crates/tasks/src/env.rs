@@ -120,6 +120,14 @@ impl TaskEnv {
         self.sim.step(action)
     }
 
+    /// One control step under a joint impedance (see [`Simulation::step_impedance`]), for scripted phases.
+    ///
+    /// # Errors
+    /// Non-finite targets or gains, or physics instability.
+    pub fn step_impedance(&mut self, impedance: skillchain_sim::JointImpedance, gripper_action: f64) -> Result<(), SimError> {
+        self.sim.step_impedance(impedance, gripper_action)
+    }
+
     /// The task quantities of the current state.
     pub fn quantities(&self) -> Quantities {
         quantities::read(&self.sim, &self.objects)

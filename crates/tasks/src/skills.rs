@@ -160,8 +160,9 @@ pub enum PutCheck {
     Seated,
 }
 
-/// Scripted put: hold still for `settle_steps`, open the gripper for `open_steps`, then drive one joint for
-/// `retreat_steps` to back away, then check the placed state.
+/// Scripted put: hold still for `settle_steps`, lower by `lower_distance` over `lower_steps`, open the
+/// gripper for `open_steps`, then drive one joint for `retreat_steps` to back away, then check the placed
+/// state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PutSkill {
@@ -177,6 +178,21 @@ pub struct PutSkill {
     pub hold_kp: f64,
     #[serde(default)]
     pub hold_kd: f64,
+    /// After settling and before opening, lower the hand this far straight down with the gripper closed, m
+    /// (our extension; default 0 = release where the learned stage handed over). Tracked by damped
+    /// least-squares IK under the impedance below, keeping the hand's orientation; the nut puts use it to
+    /// bring the hole down over the peg's top before letting go.
+    #[serde(default)]
+    pub lower_distance: f64,
+    /// Control steps the lowering takes (the line is followed at a constant rate).
+    #[serde(default)]
+    pub lower_steps: usize,
+    /// Joint stiffness (N m/rad) and damping (N m s/rad) of the impedance that tracks the lowering,
+    /// evaluated every physics substep (required > 0 when lowering).
+    #[serde(default)]
+    pub lower_kp: f64,
+    #[serde(default)]
+    pub lower_kd: f64,
     /// Steps with gripper action -1 (default 10).
     pub open_steps: usize,
     /// Joint (1-7) moved to back away (default 4, the elbow, whose negative action lifts the hand).
@@ -246,6 +262,10 @@ impl Skill {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
                 ok([s.hold_kp, s.hold_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "hold_kp/hold_kd", "must be finite and >= 0")?;
+                ok(s.lower_distance.is_finite() && s.lower_distance >= 0.0, "lower_distance", "must be finite and >= 0")?;
+                let lowers = s.lower_distance > 0.0;
+                ok([s.lower_kp, s.lower_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "lower_kp/lower_kd", "must be finite and >= 0")?;
+                ok(!lowers || (s.lower_steps >= 1 && s.lower_kp > 0.0), "lower_steps/lower_kp", "must be >= 1 and > 0 when lower_distance > 0")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }
