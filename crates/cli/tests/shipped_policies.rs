@@ -5,8 +5,8 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain. Floors are
-/// modest (RESULTS.md has the full 4 x 500 evaluations: door chain 98.6 %, stack 72.5 %, nut-round 38.45 %,
-/// nut-square 5.9 %, whose part-trained assembly has no floor).
+/// modest (RESULTS.md has the full 4 x 500 evaluations: door chain 98.6 %, stack 72.5 %, nut-round 61.2 %,
+/// nut-square 12.8 %, whose part-trained assembly has no floor).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.8),
     ("door", "pull", 0.8),
@@ -17,6 +17,8 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "reach-above", 0.7),
     ("nut-round", "align", 0.7),
     ("nut-round", "assemble", 0.5),
+    ("nut-round", "put", 0.6),
+    ("nut-round", "chain", 0.4),
     ("nut-square", "reach-above", 0.7),
     ("nut-square", "reach-handle", 0.7),
 ];

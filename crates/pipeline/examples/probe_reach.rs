@@ -1,5 +1,6 @@
 //! Diagnostic: run a chain up to a trained reach stage, then the reach for its full horizon, and print the
-//! final per-axis errors (m) to its target and whether the object is still held.
+//! final per-axis errors (m) to its target and whether the object is still held, with the error (mm) it
+//! started from.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
 use skillchain_pipeline::rollout::{run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
@@ -24,13 +25,20 @@ fn main() {
         if !common::reaches_stage(&mut env, stages, &mut policies, k, StageLimits::of(&cfg.training)) {
             continue;
         }
+        let start = match &stages[k].skill {
+            Skill::Reach(r) => {
+                let (q, t) = (env.quantities(), reach_point(r.target, &r.offset, &env.quantities()).unwrap());
+                common::mm([0, 1, 2].map(|i| q.ee.pos[i] - t[i]))
+            }
+            _ => [0.0; 3],
+        };
         let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, true, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
             let contacts = common::contact_names(&env, "");
-            println!("episode {e}: success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
+            println!("episode {e}: start {start:?} mm, success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
         }
     }
 }
