@@ -84,7 +84,7 @@ fn main() {
         }
         reached += 1;
         let mut lost: Option<(usize, Vec<String>, [f64; 3])> = None;
-        let o = run_learned(&mut env, &stages[k], &mut policy, limits.horizon, true, &mut |en, t| {
+        let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
             if lost.is_none() && !en.quantities().grasping {
                 let q = en.quantities();
                 let Objects::Nut { nut, .. } = &q.objects else { return };

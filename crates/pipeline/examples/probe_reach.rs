@@ -32,7 +32,7 @@ fn main() {
             }
             _ => [0.0; 3],
         };
-        let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), 300, true, &mut |_, _| {}).unwrap();
+        let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), StageLimits { horizon: 300, stop_on_success: true, deterministic: true }, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();

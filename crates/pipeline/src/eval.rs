@@ -22,6 +22,9 @@ pub struct EvalRequest<'a> {
     pub trials: usize,
     pub episodes: usize,
     pub seed: u64,
+    /// Learned stages sample their actions instead of acting with the policy's mean (the paper's protocol
+    /// and our default is deterministic).
+    pub stochastic: bool,
 }
 
 /// Success rates of one stage (or the chain) per trial, in [0, 1].
@@ -51,6 +54,8 @@ pub struct EvalReport {
     pub task: String,
     pub episodes_per_trial: usize,
     pub seed: u64,
+    /// Whether the learned stages sampled their actions.
+    pub stochastic: bool,
     pub stages: Vec<StageRates>,
     pub chain: Rates,
     /// Episodes cut short by a physics blow-up (counted as failures).
@@ -94,7 +99,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
-            let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits::of(&req.cfg.training), &mut |_, _, _| {})?;
+            let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) }, &mut |_, _, _| {})?;
             for (k, o) in outcomes.iter().enumerate() {
                 attempts[k][trial] += 1;
                 successes[k][trial] += u64::from(o.success);
@@ -118,6 +123,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         task: req.task.name().into(),
         episodes_per_trial: req.episodes,
         seed: req.seed,
+        stochastic: req.stochastic,
         stages: stage_rates,
         chain: Rates { mean: mean(&chain_trials), trials: chain_trials },
         unstable_episodes: unstable,
@@ -133,7 +139,8 @@ impl EvalReport {
     /// A table like the paper's: one row per stage and one for the chain; columns per trial and average.
     pub fn to_table(&self) -> String {
         let trials = self.chain.trials.len();
-        let mut out = format!("{} — {} trials x {} episodes (seed {})\n", self.task, trials, self.episodes_per_trial, self.seed);
+        let mode = if self.stochastic { ", sampled actions" } else { "" };
+        let mut out = format!("{} — {} trials x {} episodes (seed {}{mode})\n", self.task, trials, self.episodes_per_trial, self.seed);
         out.push_str(&format!("{:<14}{:<10}", "stage", "kind"));
         for t in 0..trials {
             out.push_str(&format!("{:>10}", format!("Trial {}", t + 1)));

@@ -17,18 +17,20 @@ pub struct StageOutcome {
     pub unstable: bool,
 }
 
-/// How long a learned stage may run when chained: its horizon, and whether it hands over at success
-/// (`training.horizon`, `training.terminate_on_success`).
+/// How a learned stage runs when chained: its horizon, whether it hands over at success
+/// (`training.horizon`, `training.terminate_on_success`), and whether it acts with the policy's mean
+/// (deterministic, the default) or samples from it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StageLimits {
     pub horizon: usize,
     pub stop_on_success: bool,
+    pub deterministic: bool,
 }
 
 impl StageLimits {
-    /// The limits a run configuration sets.
+    /// The limits a run configuration sets, acting deterministically.
     pub fn of(training: &crate::config::TrainingConfig) -> Self {
-        Self { horizon: training.horizon, stop_on_success: training.terminate_on_success }
+        Self { horizon: training.horizon, stop_on_success: training.terminate_on_success, deterministic: true }
     }
 }
 
@@ -60,7 +62,8 @@ fn step_or_unstable(env: &mut TaskEnv, action: &[f64]) -> Result<bool, SimError>
     }
 }
 
-/// Runs a learned stage for at most `horizon` steps, stopping at success when `stop_on_success`.
+/// Runs a learned stage for at most `limits.horizon` steps, stopping at success when
+/// `limits.stop_on_success`.
 ///
 /// # Errors
 /// Simulation errors other than instability (which is reported in the outcome).
@@ -68,10 +71,10 @@ pub fn run_learned(
     env: &mut TaskEnv,
     stage: &StageConfig,
     policy: &mut Policy,
-    horizon: usize,
-    stop_on_success: bool,
+    limits: StageLimits,
     hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
+    let StageLimits { horizon, stop_on_success, deterministic } = limits;
     let mut obs = Vec::with_capacity(env.task().obs_dim());
     let mut act = vec![0.0f32; policy.meta().act_dim];
     let mut a = [0.0f64; GRIPPER + 1];
@@ -79,7 +82,7 @@ pub fn run_learned(
     let mut q = env.quantities();
     for t in 0..horizon {
         env.observe_into(&q, &mut obs);
-        policy.act_into(&obs, true, &mut act);
+        policy.act_into(&obs, deterministic, &mut act);
         for (dst, &v) in a.iter_mut().zip(&act) {
             *dst = v as f64;
         }
@@ -222,7 +225,7 @@ pub fn run_stage(
     match (&stage.skill, policy) {
         (Skill::Grasp(g), _) => run_grasp(env, g, hook),
         (Skill::Put(p), _) => run_put(env, p, hook),
-        (_, Some(policy)) => run_learned(env, stage, policy, limits.horizon, limits.stop_on_success, hook),
+        (_, Some(policy)) => run_learned(env, stage, policy, limits, hook),
         (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
     }
 }

@@ -32,7 +32,7 @@ fn start_states_are_the_states_the_previous_stage_ended_in() {
     let stages = vec![loose_reach("first"), loose_reach("second")];
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), Some(random_policy(tmp.path(), 2))];
-    let spec = |size, attempts, horizon, seed| PoolSpec { stage_index: 1, size, max_attempts_per_state: attempts, limits: StageLimits { horizon, stop_on_success: true }, seed };
+    let spec = |size, attempts, horizon, seed| PoolSpec { stage_index: 1, size, max_attempts_per_state: attempts, limits: StageLimits { horizon, stop_on_success: true, deterministic: true }, seed };
     let pool = build_pool(&mut env, &stages, &mut policies, spec(3, 2, 50, 99)).unwrap();
     assert_eq!(pool.states.len(), 3);
     assert_eq!(pool.attempts, 3, "a criterion that always holds succeeds every time");
@@ -41,7 +41,7 @@ fn start_states_are_the_states_the_previous_stage_ended_in() {
     let mut policy = random_policy(tmp.path(), 1);
     for state in &pool.states {
         env.reset(rng.next_u64());
-        let out = run_learned(&mut env, &stages[0], &mut policy, 50, true, &mut |_, _| {}).unwrap();
+        let out = run_learned(&mut env, &stages[0], &mut policy, StageLimits { horizon: 50, stop_on_success: true, deterministic: true }, &mut |_, _| {}).unwrap();
         assert!(out.success && out.steps == 1);
         assert_eq!(&env.snapshot(), state);
     }
@@ -58,7 +58,7 @@ fn a_pool_that_cannot_fill_fails_clearly() {
     let stages = vec![first, loose_reach("second")];
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), None];
-    let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 2, limits: StageLimits { horizon: 5, stop_on_success: true }, seed: 1 };
+    let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 2, limits: StageLimits { horizon: 5, stop_on_success: true, deterministic: true }, seed: 1 };
     let err = build_pool(&mut env, &stages, &mut policies, spec).unwrap_err().to_string();
     assert!(err.contains("0 times in 4 attempts"), "{err}");
 }
@@ -87,4 +87,23 @@ fn invalid_configs_name_the_key() {
         let err = RunConfig::from_toml(text).unwrap_err().to_string();
         assert!(err.contains(needle), "config {text:?}: error '{err}' does not mention '{needle}'");
     }
+}
+
+#[test]
+fn sampled_actions_differ_from_the_mean_and_replay_identically_from_the_same_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut stage = loose_reach("reach");
+    if let Skill::Reach(r) = &mut stage.skill {
+        r.success_sq = [1e-12; 3];
+    }
+    let run = |deterministic: bool| {
+        let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+        env.reset(5);
+        let mut policy = random_policy(tmp.path(), 3);
+        run_learned(&mut env, &stage, &mut policy, StageLimits { horizon: 10, stop_on_success: true, deterministic }, &mut |_, _| {}).unwrap();
+        env.sim().arm_q()
+    };
+    assert_eq!(run(false), run(false), "same policy seed, same samples");
+    assert_ne!(run(false), run(true), "samples are not the mean action");
+    assert_eq!(run(true), run(true));
 }

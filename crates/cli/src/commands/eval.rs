@@ -26,6 +26,9 @@ pub struct EvalArgs {
     /// Evaluation seed (disjoint from training seeds).
     #[arg(long, default_value_t = 2024)]
     pub seed: u64,
+    /// Sample the learned stages' actions from the policy instead of acting with its mean.
+    #[arg(long)]
+    pub stochastic: bool,
     /// Print the JSON report instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -35,7 +38,7 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let dir = args.policies.clone().unwrap_or_else(|| default_policies(args.task));
     let cfg = resolve_config(args.config.as_deref(), Some(&dir))?;
-    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed };
+    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic };
     let bar = progress_bar((args.trials * args.episodes) as u64, "eval");
     let report = evaluate(&req, &mut |done| bar.set_position(done as u64)).with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;
     bar.finish_and_clear();
