@@ -13,15 +13,13 @@ mod common;
 
 /// A put variant: a label and what it changes in the run's put stage.
 type Variant = (&'static str, fn(&mut PutSkill));
-const VARIANTS: [Variant; 8] = [
+const VARIANTS: [Variant; 6] = [
     ("as configured", |_| {}),
     ("no retreat", |p| p.retreat_steps = 0),
     ("open 20 steps", |p| p.open_steps = 20),
-    ("retreat joint 2, xy tolerance 0.025", |p| (p.retreat_joint, p.xy_tolerance) = (2, 0.025)),
-    ("retreat joint 2 at -0.5", |p| p.retreat_joint = 2),
-    ("xy tolerance 0.025", |p| p.xy_tolerance = 0.025),
-    ("PD 100/10 while opening", |p| (p.hold_kp, p.hold_kd) = (100.0, 10.0)),
-    ("PD 1000/10 while opening", |p| (p.hold_kp, p.hold_kd) = (1000.0, 10.0)),
+    ("lower 5 mm in 5 (impedance 1000/40)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (0.005, 5, 1000.0, 40.0)),
+    ("lower 1 cm in 10 (impedance 1000/40)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (0.01, 10, 1000.0, 40.0)),
+    ("lower 0 cm in 10 (impedance 1000/40: settle)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (1e-9, 10, 1000.0, 40.0)),
 ];
 
 fn variant(base: &PutSkill, (_, change): Variant) -> PutSkill {
