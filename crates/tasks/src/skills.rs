@@ -172,8 +172,9 @@ pub struct PutSkill {
     /// learned stage hands over on its first step in the success box, often still moving.
     #[serde(default)]
     pub settle_steps: usize,
-    /// Joint-space PD gains holding the arm at its hand-over pose while settling and opening, N m/rad and
-    /// N m s/rad (our extension; default 0 = zero torque, where the arm coasts on and sags).
+    /// Joint-space PD gains holding the arm at the pose it has when settling (the hand-over pose) and when
+    /// opening (the pose after settling and lowering) begin, N m/rad and N m s/rad (our extension; default
+    /// 0 = zero torque, where the arm coasts on and sags).
     #[serde(default)]
     pub hold_kp: f64,
     #[serde(default)]
