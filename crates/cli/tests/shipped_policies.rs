@@ -4,7 +4,8 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain. Floors are
+/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp" and
+/// "put" the scripted stages (no policy file). Floors are
 /// modest (RESULTS.md has the full 4 x 500 evaluations: door chain 98.6 %, stack 72.5 %, nut-round 61.2 %,
 /// nut-square 12.8 %, whose part-trained assembly has no floor).
 const FLOORS: &[(&str, &str, f64)] = &[
@@ -28,7 +29,8 @@ fn shipped_policies_load_and_score_above_a_floor() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
-        assert!(stage == "chain" || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
+        let learned = !["chain", "grasp", "put"].contains(&stage);
+        assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         let out = Command::new(BIN)
             .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])
             .output()
