@@ -19,7 +19,7 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "align", 0.7),
     ("nut-round", "assemble", 0.5),
     ("nut-round", "put", 0.6),
-    ("nut-round", "chain", 0.4),
+    ("nut-round", "chain", 0.5),
     ("nut-square", "reach-above", 0.7),
     ("nut-square", "reach-handle", 0.7),
 ];
