@@ -157,3 +157,28 @@ fn export_xml_writes_a_self_contained_scene() {
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("latch") && !text.contains("<include"), "exported scene must be self-contained");
 }
+
+#[test]
+fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A success box every state is in, with full-length episodes so that updates run: the first
+    // evaluation (episode 2) scores 1.0 and later ties do not replace it, so the shipped policy is episode
+    // 2's actor, not the last one.
+    let select = "early_stop_success = 1.01\nterminate_on_success = false\nselect_every_episodes = 2\nselect_episodes = 3";
+    let config = TINY.replace("early_stop_success = 1.01", select)
+        .replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]");
+    let path = tmp.path().join("select.toml");
+    std::fs::write(&path, config).unwrap();
+    let run_dir = tmp.path().join("run");
+    train(&path.to_string_lossy(), &run_dir, "6", false);
+    let read = |f: &str| std::fs::read(run_dir.join("reach").join(f)).unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&read("summary.json")).unwrap();
+    assert_eq!(summary["selected"]["episode"], 2, "{summary}");
+    assert_eq!(summary["selected"]["success_rate"], 1.0);
+    assert!(read("policy.safetensors") == read("best_policy.safetensors"), "the best actor is shipped");
+    assert!(read("policy.safetensors") != read("final_policy.safetensors"), "the last actor is kept apart");
+    let bad = TINY.replace("early_stop_success = 1.01", "early_stop_success = 1.01\nselect_every_episodes = 3");
+    std::fs::write(&path, bad).unwrap();
+    let (ok, _, stderr) = run(&["train", "stack", "--config", &path.to_string_lossy(), "--out", &tmp.path().join("bad").to_string_lossy()]);
+    assert!(!ok && stderr.contains("select_every_episodes"), "{stderr}");
+}

@@ -47,6 +47,13 @@ pub struct TrainingConfig {
     pub early_stop_success: f64,
     /// Window of the moving success rate and of the plotted moving-average reward (default 50).
     pub early_stop_window: usize,
+    /// Every this many episodes (at a checkpoint), evaluate the actor with its mean action from
+    /// `select_episodes` held-out start states and ship the best-scoring one instead of the last (our
+    /// extension, like Stable-Baselines3's EvalCallback; default 0 = off, the last actor is shipped).
+    /// Must be a multiple of `checkpoint_every_episodes`.
+    pub select_every_episodes: usize,
+    /// Held-out start states of that evaluation (default 50).
+    pub select_episodes: usize,
 }
 
 impl Default for TrainingConfig {
@@ -65,6 +72,8 @@ impl Default for TrainingConfig {
             checkpoint_every_episodes: 20,
             early_stop_success: 0.99,
             early_stop_window: 50,
+            select_every_episodes: 0,
+            select_episodes: 50,
         }
     }
 }
@@ -171,6 +180,9 @@ impl RunConfig {
         }
         if t.checkpoint_every_episodes == 0 || t.early_stop_window == 0 {
             return Err(invalid("training.checkpoint_every_episodes", "intervals must be at least 1"));
+        }
+        if t.select_every_episodes % t.checkpoint_every_episodes != 0 || (t.select_every_episodes > 0 && t.select_episodes == 0) {
+            return Err(invalid("training.select_every_episodes", "must be a multiple of checkpoint_every_episodes, with select_episodes >= 1"));
         }
         if !(t.off_table_slack.is_finite() && t.off_table_slack >= 0.0) {
             return Err(invalid("training.off_table_slack", "must be finite and >= 0"));

@@ -6,6 +6,7 @@ use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
 use crate::rollout::StageLimits;
+use crate::selection::Selection;
 use crate::start_states::{build_pool, PoolError, PoolSpec};
 use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
@@ -47,6 +48,9 @@ pub struct StageSummary {
     pub start_pool_size: usize,
     pub start_pool_attempts: usize,
     pub unstable_episodes: u64,
+    /// The actor shipped when `training.select_every_episodes` is on (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selected: Option<crate::selection::SelectionRecord>,
 }
 
 /// Training failures.
@@ -126,6 +130,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     } else {
         (Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?, Vec::new())
     };
+    let mut selection = Selection::build(req.task, req.stage_index, req.cfg, req.run_dir, &dir, seed)?;
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
     let clock = Instant::now();
@@ -140,11 +145,19 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         if steps_to_bar.is_none() && stats.full() && stats.success_rate() >= t.early_stop_success {
             steps_to_bar = Some(summary.env_steps);
         }
-        if (trainer.episodes() as usize).is_multiple_of(t.checkpoint_every_episodes) {
+        let episodes = trainer.episodes() as usize;
+        if let Some(sel) = selection.as_mut().filter(|_| episodes.is_multiple_of(t.select_every_episodes)) {
+            sel.consider(&trainer, &dir)?;
+        }
+        if episodes.is_multiple_of(t.checkpoint_every_episodes) {
             save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
         }
     }
     save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+    if let Some(sel) = &mut selection {
+        sel.consider(&trainer, &dir)?;
+        sel.finish(&dir)?;
+    }
     let summary = StageSummary {
         task: req.task.name().into(),
         stage: stage.name.clone(),
@@ -157,6 +170,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         start_pool_size: pool_size,
         start_pool_attempts: pool_attempts,
         unstable_episodes: senv.unstable_episodes,
+        selected: selection.and_then(|s| s.best),
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)

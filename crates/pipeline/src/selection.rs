@@ -1,0 +1,124 @@
+//! Choosing the policy a stage ships by deterministic evaluation (our extension; off by default). Every
+//! `training.select_every_episodes` episodes the actor acts with its mean from a held-out set of start
+//! states and the best-scoring actor is kept, as Stable-Baselines3's `EvalCallback` keeps `best_model`:
+//! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
+use crate::config::RunConfig;
+use crate::rollout::{run_learned, StageLimits};
+use crate::start_states::{build_pool, PoolSpec};
+use crate::store::{load_policies, write_atomic, POLICY_FILE};
+use crate::train::TrainStageError;
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use skillchain_rl::{Policy, Trainer};
+use skillchain_sim::SimState;
+use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::{TaskEnv, TaskKind};
+use std::path::Path;
+
+/// The selected actor, next to the stage's policy while training; it becomes `policy.safetensors` at the end.
+pub const BEST_POLICY_FILE: &str = "best_policy.safetensors";
+/// The last actor of a selecting run, kept when the best one replaces it as `policy.safetensors`.
+pub const FINAL_POLICY_FILE: &str = "final_policy.safetensors";
+/// When and how well the selected actor scored.
+pub const SELECTION_FILE: &str = "selection.json";
+const CANDIDATE_FILE: &str = "candidate_policy.safetensors";
+/// Distinguishes the held-out states' seed stream from the training pool's.
+const HELD_OUT_SEED: u64 = 0x5E1E_C7ED_0000_0001;
+
+/// The best deterministic evaluation so far.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SelectionRecord {
+    pub episode: u64,
+    pub env_steps: u64,
+    /// Success rate over the held-out start states, acting with the mean.
+    pub success_rate: f64,
+}
+
+/// Held-out start states and the running best of one stage's training.
+pub struct Selection {
+    env: TaskEnv,
+    stage: StageConfig,
+    states: Vec<SimState>,
+    limits: StageLimits,
+    pub best: Option<SelectionRecord>,
+}
+
+impl Selection {
+    /// The held-out states of stage `stage_index` (fresh resets for the first stage, else states the earlier
+    /// stages hand over), from a seed stream disjoint from the training pool's; `None` when selection is off.
+    /// A resumed run continues from the stage's `selection.json`.
+    ///
+    /// # Errors
+    /// Missing earlier policies, an unfillable held-out pool, simulation failures.
+    pub fn build(task: TaskKind, stage_index: usize, cfg: &RunConfig, run_dir: &Path, dir: &Path, seed: u64) -> Result<Option<Self>, TrainStageError> {
+        let t = &cfg.training;
+        if t.select_every_episodes == 0 {
+            return Ok(None);
+        }
+        let stages = cfg.chains.of(task);
+        let mut env = TaskEnv::new(task, cfg.env.clone())?;
+        let seed = seed ^ HELD_OUT_SEED;
+        let limits = StageLimits::of(t);
+        let states = if stage_index == 0 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            (0..t.select_episodes).map(|_| { env.reset(rng.next_u64()); env.snapshot() }).collect()
+        } else {
+            let mut policies = load_policies(run_dir, task, stages, stage_index, seed)?;
+            let spec = PoolSpec { stage_index, size: t.select_episodes, max_attempts_per_state: t.start_pool_max_attempts_per_state, limits, seed };
+            build_pool(&mut env, stages, &mut policies, spec)?.states
+        };
+        let best = std::fs::read(dir.join(SELECTION_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok());
+        Ok(Some(Self { env, stage: stages[stage_index].clone(), states, limits: StageLimits { deterministic: true, ..limits }, best }))
+    }
+
+    /// Success rate of `policy` from every held-out state, acting with its mean.
+    ///
+    /// # Errors
+    /// Simulation failures other than instability (an unstable episode counts as a failure).
+    pub fn success_rate(&mut self, policy: &mut Policy) -> Result<f64, TrainStageError> {
+        let mut successes = 0usize;
+        for state in &self.states {
+            self.env.restore(state)?;
+            successes += usize::from(run_learned(&mut self.env, &self.stage, policy, self.limits, &mut |_, _| {})?.success);
+        }
+        Ok(successes as f64 / self.states.len() as f64)
+    }
+
+    /// Evaluates the trainer's current actor and keeps it as `best_policy.safetensors` (with
+    /// `selection.json`) when it beats the best so far; returns its success rate.
+    ///
+    /// # Errors
+    /// Export, load or simulation failures.
+    pub fn consider(&mut self, trainer: &Trainer, dir: &Path) -> Result<f64, TrainStageError> {
+        let candidate = dir.join(CANDIDATE_FILE);
+        trainer.agent().export_policy(&candidate)?;
+        let rate = self.success_rate(&mut Policy::load(&candidate, 0)?)?;
+        if self.best.is_none_or(|b| rate > b.success_rate) {
+            let record = SelectionRecord { episode: trainer.episodes(), env_steps: trainer.env_steps(), success_rate: rate };
+            std::fs::rename(&candidate, dir.join(BEST_POLICY_FILE)).map_err(|e| crate::store::StoreError::Io { path: dir.to_path_buf(), source: e })?;
+            write_atomic(&dir.join(SELECTION_FILE), serde_json::to_string_pretty(&record).expect("json").as_bytes())?;
+            tracing::info!(stage = %self.stage.name, episode = record.episode, rate, "new best deterministic policy");
+            self.best = Some(record);
+        } else {
+            let _ = std::fs::remove_file(&candidate);
+        }
+        Ok(rate)
+    }
+
+    /// Makes the selected actor the stage's policy, keeping the last one as `final_policy.safetensors`.
+    ///
+    /// # Errors
+    /// File-system failures.
+    pub fn finish(&self, dir: &Path) -> Result<(), TrainStageError> {
+        let (best, policy) = (dir.join(BEST_POLICY_FILE), dir.join(POLICY_FILE));
+        if !best.exists() {
+            return Ok(());
+        }
+        let io = |e| crate::store::StoreError::Io { path: dir.to_path_buf(), source: e };
+        std::fs::copy(&policy, dir.join(FINAL_POLICY_FILE)).map_err(io)?;
+        let bytes = std::fs::read(&best).map_err(io)?;
+        write_atomic(&policy, &bytes)?;
+        Ok(())
+    }
+}
