@@ -94,6 +94,7 @@ impl Selection {
         let candidate = dir.join(CANDIDATE_FILE);
         trainer.agent().export_policy(&candidate)?;
         let rate = self.success_rate(&mut Policy::load(&candidate, 0)?)?;
+        tracing::info!(stage = %self.stage.name, episode = trainer.episodes(), env_steps = trainer.env_steps(), rate, "deterministic evaluation");
         if self.best.is_none_or(|b| rate > b.success_rate) {
             let record = SelectionRecord { episode: trainer.episodes(), env_steps: trainer.env_steps(), success_rate: rate };
             std::fs::rename(&candidate, dir.join(BEST_POLICY_FILE)).map_err(|e| crate::store::StoreError::Io { path: dir.to_path_buf(), source: e })?;
