@@ -181,7 +181,7 @@ impl RunConfig {
         if t.checkpoint_every_episodes == 0 || t.early_stop_window == 0 {
             return Err(invalid("training.checkpoint_every_episodes", "intervals must be at least 1"));
         }
-        if t.select_every_episodes % t.checkpoint_every_episodes != 0 || (t.select_every_episodes > 0 && t.select_episodes == 0) {
+        if !t.select_every_episodes.is_multiple_of(t.checkpoint_every_episodes) || (t.select_every_episodes > 0 && t.select_episodes == 0) {
             return Err(invalid("training.select_every_episodes", "must be a multiple of checkpoint_every_episodes, with select_episodes >= 1"));
         }
         if !(t.off_table_slack.is_finite() && t.off_table_slack >= 0.0) {
