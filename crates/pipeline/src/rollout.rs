@@ -109,7 +109,9 @@ enum ArmHold {
     Free,
     /// One joint (0-based) at a fixed action.
     Joint(usize, f64),
-    /// Joint-space PD to a pose: (pose, kp N m/rad, kd N m s/rad).
+    /// Joint-space PD to a pose: (pose, kp N m/rad, kd N m s/rad), computed once per control step as an
+    /// action (what the put's `hold_kp`/`hold_kd` were tuned with); the lowering instead uses the
+    /// simulation's per-substep [`JointImpedance`].
     Pose([f64; GRIPPER], f64, f64),
 }
 

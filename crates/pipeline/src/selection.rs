@@ -2,18 +2,16 @@
 //! `training.select_every_episodes` episodes the actor acts with its mean from a held-out set of start
 //! states and the best-scoring actor is kept, as Stable-Baselines3's `EvalCallback` keeps `best_model`:
 //! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
-use crate::config::RunConfig;
 use crate::rollout::{run_learned, StageLimits};
-use crate::start_states::{build_pool, PoolSpec};
-use crate::store::{load_policies, write_atomic, POLICY_FILE};
-use crate::train::TrainStageError;
+use crate::store::{write_atomic, POLICY_FILE};
+use crate::train::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{Policy, Trainer};
 use skillchain_sim::SimState;
 use skillchain_tasks::chains::StageConfig;
-use skillchain_tasks::{TaskEnv, TaskKind};
+use skillchain_tasks::TaskEnv;
 use std::path::Path;
 
 /// The selected actor, next to the stage's policy while training; it becomes `policy.safetensors` at the end.
@@ -51,25 +49,21 @@ impl Selection {
     ///
     /// # Errors
     /// Missing earlier policies, an unfillable held-out pool, simulation failures.
-    pub fn build(task: TaskKind, stage_index: usize, cfg: &RunConfig, run_dir: &Path, dir: &Path, seed: u64) -> Result<Option<Self>, TrainStageError> {
-        let t = &cfg.training;
+    pub fn build(req: &TrainRequest<'_>, dir: &Path, seed: u64) -> Result<Option<Self>, TrainStageError> {
+        let t = &req.cfg.training;
         if t.select_every_episodes == 0 {
             return Ok(None);
         }
-        let stages = cfg.chains.of(task);
-        let mut env = TaskEnv::new(task, cfg.env.clone())?;
         let seed = seed ^ HELD_OUT_SEED;
-        let limits = StageLimits::of(t);
-        let states = if stage_index == 0 {
+        let (mut env, pool) = stage_pool(req, t.select_episodes, seed)?;
+        let states = if req.stage_index == 0 {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             (0..t.select_episodes).map(|_| { env.reset(rng.next_u64()); env.snapshot() }).collect()
         } else {
-            let mut policies = load_policies(run_dir, task, stages, stage_index, seed)?;
-            let spec = PoolSpec { stage_index, size: t.select_episodes, max_attempts_per_state: t.start_pool_max_attempts_per_state, limits, seed };
-            build_pool(&mut env, stages, &mut policies, spec)?.states
+            pool.states
         };
         let best = std::fs::read(dir.join(SELECTION_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok());
-        Ok(Some(Self { env, stage: stages[stage_index].clone(), states, limits: StageLimits { deterministic: true, ..limits }, best }))
+        Ok(Some(Self { env, stage: req.cfg.chains.of(req.task)[req.stage_index].clone(), states, limits: StageLimits::of(t), best }))
     }
 
     /// Success rate of `policy` from every held-out state, acting with its mean.

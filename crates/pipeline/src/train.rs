@@ -7,7 +7,7 @@ use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
 use crate::rollout::StageLimits;
 use crate::selection::Selection;
-use crate::start_states::{build_pool, PoolError, PoolSpec};
+use crate::start_states::{build_pool, PoolError, PoolSpec, StartPool};
 use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{CheckpointError, Env, SacError, TrainError, Trainer};
@@ -79,20 +79,22 @@ pub fn stage_seed(master: u64, stage_index: usize) -> u64 {
     master.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(stage_index as u64 + 1)
 }
 
-fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize, usize), TrainStageError> {
+/// A fresh env and `size` start states of the requested stage, handed over by the run's earlier stages
+/// from the reset stream `seed` (an empty pool for the first stage).
+pub(crate) fn stage_pool(req: &TrainRequest<'_>, size: usize, seed: u64) -> Result<(TaskEnv, StartPool), TrainStageError> {
     let stages = req.cfg.chains.of(req.task);
-    let stage = &stages[req.stage_index];
     let t = &req.cfg.training;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut policies = load_policies(req.run_dir, req.task, stages, req.stage_index, seed)?;
-    let spec = PoolSpec {
-        stage_index: req.stage_index,
-        size: t.start_pool_size,
-        max_attempts_per_state: t.start_pool_max_attempts_per_state,
-        limits: StageLimits::of(t),
-        seed,
-    };
+    let spec = PoolSpec { stage_index: req.stage_index, size, max_attempts_per_state: t.start_pool_max_attempts_per_state, limits: StageLimits::of(t), seed };
     let pool = build_pool(&mut env, stages, &mut policies, spec)?;
+    Ok((env, pool))
+}
+
+fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize, usize), TrainStageError> {
+    let stage = &req.cfg.chains.of(req.task)[req.stage_index];
+    let t = &req.cfg.training;
+    let (env, pool) = stage_pool(req, t.start_pool_size, seed)?;
     let (size, attempts) = (pool.states.len(), pool.attempts);
     tracing::info!(stage = %stage.name, pool = size, attempts, "start-state pool ready");
     let senv = StageEnv::new(env, stage.clone(), pool, t);
@@ -130,7 +132,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     } else {
         (Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?, Vec::new())
     };
-    let mut selection = Selection::build(req.task, req.stage_index, req.cfg, req.run_dir, &dir, seed)?;
+    let mut selection = Selection::build(req, &dir, seed)?;
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
     let clock = Instant::now();
@@ -155,7 +157,10 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     }
     save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
     if let Some(sel) = &mut selection {
-        sel.consider(&trainer, &dir)?;
+        // The last actor, unless the loop has just evaluated it (a tie would not replace the best anyway).
+        if !(trainer.episodes() as usize).is_multiple_of(t.select_every_episodes) {
+            sel.consider(&trainer, &dir)?;
+        }
         sel.finish(&dir)?;
     }
     let summary = StageSummary {

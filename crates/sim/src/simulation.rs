@@ -108,7 +108,8 @@ impl Simulation {
     /// A non-finite target, gain or gripper action ([`SimError::NonFiniteAction`], indexed target, kp, kd,
     /// gripper), or [`SimError::Unstable`].
     pub fn step_impedance(&mut self, impedance: JointImpedance, gripper_action: f64) -> Result<(), SimError> {
-        let values: Vec<f64> = impedance.target.iter().chain(&[impedance.kp, impedance.kd, gripper_action]).copied().collect();
+        let extra = [impedance.kp, impedance.kd, gripper_action];
+        let values: [f64; ARM_DOF + 3] = std::array::from_fn(|i| if i < ARM_DOF { impedance.target[i] } else { extra[i - ARM_DOF] });
         if let Some(index) = values.iter().position(|v| !v.is_finite()) {
             return Err(SimError::NonFiniteAction { index, value: values[index] });
         }
