@@ -182,3 +182,23 @@ fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
     let (ok, _, stderr) = run(&["train", "stack", "--config", &path.to_string_lossy(), "--out", &tmp.path().join("bad").to_string_lossy()]);
     assert!(!ok && stderr.contains("select_every_episodes"), "{stderr}");
 }
+
+#[test]
+fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Every state is in the reach's success box, so each held-out reach hands over at once, with the open
+    // hand far above the cube: scored alone it succeeds, scored through the grasp that follows it fails.
+    let grasp = "\n[[chains.stack]]\nname = \"grasp\"\ngripper = \"closed\"\n[chains.stack.skill]\nkind = \"grasp\"\nclose_steps = 10\n";
+    let rate_with = |scope: &str| {
+        let select = format!("early_stop_success = 1.01\nselect_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"{scope}\"");
+        let config = TINY.replace("early_stop_success = 1.01", &select).replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]") + grasp;
+        let path = tmp.path().join(format!("scope_{scope}.toml"));
+        std::fs::write(&path, config).unwrap();
+        let run_dir = tmp.path().join(format!("run_{scope}"));
+        train(&path.to_string_lossy(), &run_dir, "2", false);
+        let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run_dir.join("reach/summary.json")).unwrap()).unwrap();
+        summary["selected"]["success_rate"].as_f64().unwrap()
+    };
+    assert_eq!(rate_with("stage"), 1.0);
+    assert_eq!(rate_with("scripted"), 0.0);
+}

@@ -21,13 +21,13 @@ static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec:
 fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
-    let lowered = |distance, steps| PutSkill { lower_distance: distance, lower_steps: steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
+    let lowered = |distance, steps, level_steps| PutSkill { lower_distance: distance, lower_steps: steps, level_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("lower 6 cm in 40", lowered(0.06, 40)),
-        ("lower 9 cm in 60", lowered(0.09, 60)),
-        ("lower 12 cm in 40", lowered(0.12, 40)),
-        ("lower 12 cm in 80", lowered(0.12, 80)),
+        ("level in 60, lower 12 cm in 80", lowered(0.12, 80, 60)),
+        ("level in 10, lower 12 cm in 80", lowered(0.12, 80, 10)),
+        ("level in 20, lower 12 cm in 80", lowered(0.12, 80, 20)),
+        ("level in 40, lower 12 cm in 80", lowered(0.12, 80, 40)),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();
@@ -84,6 +84,11 @@ fn main() {
         }
         reached += 1;
         let mut lost: Option<(usize, Vec<String>, [f64; 3])> = None;
+        {
+            let q = env.quantities();
+            let Objects::Nut { nut_rpy, .. } = &q.objects else { panic!("nut task") };
+            println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0));
+        }
         let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
             if lost.is_none() && !en.quantities().grasping {
                 let q = en.quantities();
@@ -101,7 +106,8 @@ fn main() {
         let err = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i] - s.offset[i]));
         let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
         let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
-        println!("episode {e}: success {} steps {} nut - target {err:?} mm, dyaw {dyaw:+.2}, roll/pitch {tilt:?}, grasping {}", o.success, o.steps, q.grasping);
+        let hand_tilt = skillchain_tasks::skills::tool_down_cosine(&q.ee.quat).clamp(-1.0, 1.0).acos();
+        println!("episode {e}: success {} steps {} nut - target {err:?} mm, dyaw {dyaw:+.2}, roll/pitch {tilt:?}, hand tilt {hand_tilt:.2}, grasping {}", o.success, o.steps, q.grasping);
         if o.success {
             try_puts(&mut env, &stages[k + 1].skill, e);
         }

@@ -54,6 +54,23 @@ pub struct TrainingConfig {
     pub select_every_episodes: usize,
     /// Held-out start states of that evaluation (default 50).
     pub select_episodes: usize,
+    /// What a held-out episode must get through to count as a success (default `stage`).
+    pub select_scope: SelectScope,
+}
+
+/// How far past a stage its selection evaluation runs the chain (`training.select_scope`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SelectScope {
+    /// The stage's own success criterion.
+    #[default]
+    Stage,
+    /// The stage and the scripted stages right after it (a grasp, a put). A door reach that scores 100 %
+    /// alone handed over where the grasp closed on nothing 43 % of the time.
+    Scripted,
+    /// The rest of the chain, the later learned stages acting with the policies already in the run
+    /// directory (copied in when an earlier stage is retrained under shipped later ones).
+    Chain,
 }
 
 impl Default for TrainingConfig {
@@ -74,6 +91,7 @@ impl Default for TrainingConfig {
             early_stop_window: 50,
             select_every_episodes: 0,
             select_episodes: 50,
+            select_scope: SelectScope::Stage,
         }
     }
 }

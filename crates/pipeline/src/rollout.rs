@@ -1,9 +1,10 @@
 //! Running stages: a learned policy acting deterministically, or the scripted grasp and put; and whole
 //! chains stage after stage, each starting from the state the previous one ended in.
 use skillchain_rl::Policy;
-use skillchain_sim::{ik, JointImpedance, SimError};
+use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::quantities::{Objects, Pose};
 use skillchain_tasks::skills::{evaluate, put_success, GraspSkill, PutSkill, Skill};
 use skillchain_tasks::TaskEnv;
 
@@ -166,6 +167,46 @@ fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
     Ok(None)
 }
 
+/// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
+/// object's centre by the rotation that brings the object's z axis to vertical; each step's joint target
+/// is one damped least-squares IK step to the interpolated hand pose, tracked by the lowering's
+/// impedance; `Some(steps run)` if the physics diverged. Does nothing for an object already level.
+fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let Some(object) = held_object(env) else { return Ok(None) };
+    let (hand_pos, hand_mat, object_mat) = (env.sim().grip_pos(), env.sim().grip_mat(), math::quat_to_mat(&object.quat));
+    let up = [object_mat[2], object_mat[5], object_mat[8]];
+    let axis = [up[1], -up[0], 0.0]; // up x world z
+    let norm = axis[0].hypot(axis[1]);
+    if s.level_steps == 0 || norm < 1e-9 {
+        return Ok(None);
+    }
+    let (axis, angle) = ([axis[0] / norm, axis[1] / norm, 0.0], up[2].clamp(-1.0, 1.0).acos());
+    let arm = std::array::from_fn(|i| hand_pos[i] - object.pos[i]);
+    for t in 0..s.level_steps {
+        let turn = math::axis_angle_mat(&axis, angle * (t + 1) as f64 / s.level_steps as f64);
+        let (goal_mat, lever) = (math::mat_mul(&turn, &hand_mat), math::mat_vec(&turn, &arm));
+        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
+        let twist = [object.pos[0] + lever[0] - p[0], object.pos[1] + lever[1] - p[1], object.pos[2] + lever[2] - p[2], rot[0], rot[1], rot[2]];
+        let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
+        match env.step_impedance(JointImpedance { target: std::array::from_fn(|i| q[i] + dq[i]), kp: s.lower_kp, kd: s.lower_kd }, 1.0) {
+            Ok(()) => {}
+            Err(SimError::Unstable { .. }) => return Ok(Some(t0 + t + 1)),
+            Err(e) => return Err(e),
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
+/// Pose of the object a put places (the nut, or cube A); `None` for the door.
+fn held_object(env: &TaskEnv) -> Option<Pose> {
+    match env.quantities().objects {
+        Objects::Nut { nut, .. } => Some(nut),
+        Objects::Stack { block, .. } => Some(block),
+        _ => None,
+    }
+}
+
 /// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
 ///
 /// # Errors
@@ -185,17 +226,21 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    let total = s.settle_steps + s.lower_steps + s.open_steps + s.retreat_steps;
+    let total = s.settle_steps + s.level_steps + s.lower_steps + s.open_steps + s.retreat_steps;
     let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
     let held = s.hold_kp > 0.0 || s.hold_kd > 0.0;
     let still = |env: &TaskEnv| if held { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
     if let Some(steps) = hold(env, 1.0, still(env), s.settle_steps, 0, hook)? {
         return unstable(steps);
     }
-    if let Some(steps) = lower(env, s, s.settle_steps, hook)? {
+    if let Some(steps) = level(env, s, s.settle_steps, hook)? {
         return unstable(steps);
     }
-    let (lowered, opened) = (s.settle_steps + s.lower_steps, s.settle_steps + s.lower_steps + s.open_steps);
+    let levelled = s.settle_steps + s.level_steps;
+    if let Some(steps) = lower(env, s, levelled, hook)? {
+        return unstable(steps);
+    }
+    let (lowered, opened) = (levelled + s.lower_steps, levelled + s.lower_steps + s.open_steps);
     let retreat = ArmHold::Joint(s.retreat_joint - 1, s.retreat_action);
     for (gripper, arm, steps, t0) in [(-1.0, still(env), s.open_steps, lowered), (-1.0, retreat, s.retreat_steps, opened)] {
         if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {

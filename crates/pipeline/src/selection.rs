@@ -2,8 +2,9 @@
 //! `training.select_every_episodes` episodes the actor acts with its mean from a held-out set of start
 //! states and the best-scoring actor is kept, as Stable-Baselines3's `EvalCallback` keeps `best_model`:
 //! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
-use crate::rollout::{run_learned, StageLimits};
-use crate::store::{write_atomic, POLICY_FILE};
+use crate::config::SelectScope;
+use crate::rollout::{run_learned, run_stage, ChainPolicies, StageLimits};
+use crate::store::{load_policies, write_atomic, POLICY_FILE};
 use crate::train::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -37,6 +38,9 @@ pub struct SelectionRecord {
 pub struct Selection {
     env: TaskEnv,
     stage: StageConfig,
+    /// The stages run after the stage's own success (`training.select_scope`), with their policies.
+    followers: Vec<StageConfig>,
+    follower_policies: ChainPolicies,
     states: Vec<SimState>,
     limits: StageLimits,
     pub best: Option<SelectionRecord>,
@@ -45,7 +49,8 @@ pub struct Selection {
 impl Selection {
     /// The held-out states of stage `stage_index` (fresh resets for the first stage, else states the earlier
     /// stages hand over), from a seed stream disjoint from the training pool's; `None` when selection is off.
-    /// A resumed run continues from the stage's `selection.json`.
+    /// A resumed run continues from the stage's `selection.json`. The later stages' policies (scope
+    /// `chain`) come from the run directory.
     ///
     /// # Errors
     /// Missing earlier policies, an unfillable held-out pool, simulation failures.
@@ -63,10 +68,18 @@ impl Selection {
             pool.states
         };
         let best = std::fs::read(dir.join(SELECTION_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok());
-        Ok(Some(Self { env, stage: req.cfg.chains.of(req.task)[req.stage_index].clone(), states, limits: StageLimits::of(t), best }))
+        let (chain, k) = (req.cfg.chains.of(req.task), req.stage_index);
+        let followers: Vec<StageConfig> = match t.select_scope {
+            SelectScope::Stage => Vec::new(),
+            SelectScope::Scripted => chain[k + 1..].iter().take_while(|s| !s.skill.is_learned()).cloned().collect(),
+            SelectScope::Chain => chain[k + 1..].to_vec(),
+        };
+        let follower_policies = load_policies(req.run_dir, req.task, &followers, followers.len(), seed)?;
+        Ok(Some(Self { env, stage: chain[k].clone(), followers, follower_policies, states, limits: StageLimits::of(t), best }))
     }
 
-    /// Success rate of `policy` from every held-out state, acting with its mean.
+    /// Success rate of `policy` from every held-out state, acting with its mean (and, when configured, with
+    /// the scripted stages after it succeeding too).
     ///
     /// # Errors
     /// Simulation failures other than instability (an unstable episode counts as a failure).
@@ -74,7 +87,14 @@ impl Selection {
         let mut successes = 0usize;
         for state in &self.states {
             self.env.restore(state)?;
-            successes += usize::from(run_learned(&mut self.env, &self.stage, policy, self.limits, &mut |_, _| {})?.success);
+            let mut success = run_learned(&mut self.env, &self.stage, policy, self.limits, &mut |_, _| {})?.success;
+            for (follower, policy) in self.followers.iter().zip(&mut self.follower_policies) {
+                if !success {
+                    break;
+                }
+                success = run_stage(&mut self.env, follower, policy.as_mut(), self.limits, &mut |_, _| {})?.success;
+            }
+            successes += usize::from(success);
         }
         Ok(successes as f64 / self.states.len() as f64)
     }

@@ -1,5 +1,8 @@
-//! The scripted put's phases: settling and opening with the arm free or held by the joint PD.
+//! The scripted put's phases: settling and opening with the arm free or held by the joint PD, levelling and
+//! lowering under the joint impedance.
 use skillchain_pipeline::rollout::run_put;
+use skillchain_sim::{ik, math};
+use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::chains::default_chain;
 use skillchain_tasks::skills::{PutSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
@@ -60,5 +63,41 @@ fn lowering_without_stiffness_is_refused_by_validation() {
     let put = PutSkill { lower_distance: 0.05, lower_steps: 20, ..stack_put() };
     let err = Skill::Put(put.clone()).validate().unwrap_err();
     assert!(err.contains("lower_kp"), "{err}");
+    assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
+}
+
+#[test]
+fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
+    let (steps, tilt) = (30, 0.3_f64);
+    let put = PutSkill { level_steps: steps, lower_kp: 1000.0, lower_kd: 40.0, open_steps: 0, ..stack_put() };
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    env.reset(3);
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
+    // Cube A 10 cm below the grip site, tilted 0.3 rad about world x (it falls away while the hand turns).
+    let (p0, r0) = (env.sim().grip_pos(), env.sim().grip_mat());
+    let centre = [p0[0], p0[1], p0[2] - 0.1];
+    let quat = [(tilt / 2.0).cos(), (tilt / 2.0).sin(), 0.0, 0.0];
+    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[centre[0], centre[1], centre[2], quat[0], quat[1], quat[2], quat[3]]);
+    env.sim_mut().forward();
+    let out = run_put(&mut env, &put, &mut |_, _| {}).unwrap();
+    assert_eq!(out.steps, steps);
+    // The cube's z axis is (0, -sin, cos): levelling turns by -0.3 rad about x, about the cube's centre.
+    let turn = math::axis_angle_mat(&[1.0, 0.0, 0.0], -tilt);
+    let lever = math::mat_vec(&turn, &[0.0, 0.0, 0.1]);
+    let (goal_pos, goal_mat) = (std::array::from_fn::<f64, 3, _>(|i| centre[i] + lever[i]), math::mat_mul(&turn, &r0));
+    let (p1, r1) = (env.sim().grip_pos(), env.sim().grip_mat());
+    let miss = (0..3).map(|i| (p1[i] - goal_pos[i]).powi(2)).sum::<f64>().sqrt();
+    let angle_miss = ik::rotation_error(&goal_mat, &r1).iter().map(|v| v * v).sum::<f64>().sqrt();
+    // Measured: the hand moved 29 mm on its arc and ended 0.7 mm and 4.4 mrad from its goal.
+    assert!(((p1[1] - p0[1]).powi(2) + (p1[2] - p0[2]).powi(2)).sqrt() > 0.02, "the hand moved on its arc");
+    assert!(miss < 0.005, "grip site {miss} m from its goal");
+    assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
+}
+
+#[test]
+fn levelling_without_stiffness_is_refused_by_validation() {
+    let put = PutSkill { level_steps: 20, ..stack_put() };
+    let err = Skill::Put(put.clone()).validate().unwrap_err();
+    assert!(err.contains("level_steps"), "{err}");
     assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
 }

@@ -43,6 +43,22 @@ pub fn mat_mul(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
     out
 }
 
+/// Row-major rotation by `angle` about the unit `axis` (Rodrigues' formula).
+pub fn axis_angle_mat(axis: &[f64; 3], angle: f64) -> [f64; 9] {
+    let ([x, y, z], c, s) = (*axis, angle.cos(), angle.sin());
+    let t = 1.0 - c;
+    [
+        t * x * x + c, t * x * y - s * z, t * x * z + s * y,
+        t * x * y + s * z, t * y * y + c, t * y * z - s * x,
+        t * x * z - s * y, t * y * z + s * x, t * z * z + c,
+    ]
+}
+
+/// Row-major matrix times vector.
+pub fn mat_vec(m: &[f64; 9], v: &[f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| (0..3).map(|k| m[i * 3 + k] * v[k]).sum())
+}
+
 /// Wraps an angle to [-pi, pi).
 pub fn wrap_angle(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
@@ -69,6 +85,19 @@ mod tests {
         assert_relative_eq!(rpy[0], roll, epsilon = 1e-12);
         assert_relative_eq!(rpy[1], pitch, epsilon = 1e-12);
         assert_relative_eq!(rpy[2], yaw, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn axis_angle_matches_the_quaternion_of_the_same_rotation() {
+        let (axis, angle) = ([0.6, 0.0, 0.8], 0.7_f64);
+        let q = [(angle / 2.0).cos(), 0.6 * (angle / 2.0).sin(), 0.0, 0.8 * (angle / 2.0).sin()];
+        let (a, b) = (axis_angle_mat(&axis, angle), quat_to_mat(&q));
+        for i in 0..9 {
+            assert_relative_eq!(a[i], b[i], epsilon = 1e-12);
+        }
+        let v = mat_vec(&axis_angle_mat(&[0.0, 0.0, 1.0], PI / 2.0), &[1.0, 0.0, 0.0]);
+        assert_relative_eq!(v[1], 1.0, epsilon = 1e-12);
+        assert_relative_eq!(v[0], 0.0, epsilon = 1e-12);
     }
 
     #[test]

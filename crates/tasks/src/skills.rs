@@ -185,6 +185,12 @@ pub struct PutSkill {
     /// bring the hole down over the peg's top before letting go.
     #[serde(default)]
     pub lower_distance: f64,
+    /// Before lowering, turn the hand over this many control steps so that the held object's z axis comes
+    /// vertical, rotating hand and object rigidly about the object's centre (our extension; default 0 = no
+    /// levelling). The learned nut assemblies carry the nut with the hand tilted up to 0.9 rad, and a
+    /// tilted square nut jams on its peg's top. Tracked like the lowering (IK under `lower_kp`/`lower_kd`).
+    #[serde(default)]
+    pub level_steps: usize,
     /// Control steps the lowering takes (the line is followed at a constant rate).
     #[serde(default)]
     pub lower_steps: usize,
@@ -267,6 +273,7 @@ impl Skill {
                 let lowers = s.lower_distance > 0.0;
                 ok([s.lower_kp, s.lower_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "lower_kp/lower_kd", "must be finite and >= 0")?;
                 ok(!lowers || (s.lower_steps >= 1 && s.lower_kp > 0.0), "lower_steps/lower_kp", "must be >= 1 and > 0 when lower_distance > 0")?;
+                ok(s.level_steps == 0 || s.lower_kp > 0.0, "level_steps/lower_kp", "lower_kp must be > 0 when level_steps > 0")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }

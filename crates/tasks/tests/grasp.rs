@@ -26,8 +26,8 @@ fn ik(env: &mut TaskEnv, target: [f64; 3]) -> [f64; 7] {
             }
         }
         let y = solve3(a, e);
-        for k in 0..7 {
-            q[k] += (0..3).map(|r| j(r, k) * y[r]).sum::<f64>();
+        for (k, qk) in q.iter_mut().enumerate() {
+            *qk += (0..3).map(|r| j(r, k) * y[r]).sum::<f64>();
         }
     }
     env.restore(&saved).unwrap();
