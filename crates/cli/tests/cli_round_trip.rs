@@ -202,3 +202,15 @@ fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
     assert_eq!(rate_with("stage"), 1.0);
     assert_eq!(rate_with("scripted"), 0.0);
 }
+
+#[test]
+fn selection_scope_chain_needs_the_later_stages_policies_and_says_which() {
+    let tmp = tempfile::tempdir().unwrap();
+    let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 2\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
+    let select = "early_stop_success = 1.01\nselect_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"chain\"";
+    let path = tmp.path().join("chain.toml");
+    std::fs::write(&path, TINY.replace("early_stop_success = 1.01", select) + later).unwrap();
+    let out = tmp.path().join("run").to_string_lossy().to_string();
+    let (ok, _, stderr) = run(&["train", "stack", "--stage", "reach", "--config", &path.to_string_lossy(), "--out", &out, "--episodes", "2"]);
+    assert!(!ok && stderr.contains("reach-again"), "{stderr}");
+}
