@@ -214,3 +214,19 @@ fn selection_scope_chain_needs_the_later_stages_policies_and_says_which() {
     let (ok, _, stderr) = run(&["train", "stack", "--stage", "reach", "--config", &path.to_string_lossy(), "--out", &out, "--episodes", "2"]);
     assert!(!ok && stderr.contains("reach-again"), "{stderr}");
 }
+
+#[test]
+fn a_run_resumed_into_selection_considers_the_actor_it_starts_from() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (plain, select) = ("early_stop_success = 1.01", "early_stop_success = 1.01\nselect_every_episodes = 4\nselect_episodes = 3");
+    let always = |c: String| c.replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]");
+    let (first, second) = (tmp.path().join("plain.toml"), tmp.path().join("select.toml"));
+    std::fs::write(&first, always(TINY.replace("early_stop_success = 1.01", plain))).unwrap();
+    std::fs::write(&second, always(TINY.replace("early_stop_success = 1.01", select))).unwrap();
+    let run_dir = tmp.path().join("run");
+    train(&first.to_string_lossy(), &run_dir, "2", false);
+    train(&second.to_string_lossy(), &run_dir, "4", true);
+    // Every actor scores 1.0 and ties keep the first: the resumed actor (episode 2), not episode 4's.
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run_dir.join("reach/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["selected"]["episode"], 2, "{summary}");
+}

@@ -133,6 +133,10 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         (Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?, Vec::new())
     };
     let mut selection = Selection::build(req, &dir, seed)?;
+    if let Some(sel) = selection.as_mut().filter(|s| s.best.is_none() && trainer.episodes() > 0) {
+        // A run resumed into selection: the actor it starts from is a candidate too.
+        sel.consider(&trainer, &dir)?;
+    }
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
     let clock = Instant::now();
