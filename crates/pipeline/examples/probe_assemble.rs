@@ -21,13 +21,13 @@ static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec:
 fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
-    let lowered = |distance, steps, level_steps| PutSkill { lower_distance: distance, lower_steps: steps, level_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
+    let lowered = |level_steps, centre_steps| PutSkill { lower_distance: 0.12, lower_steps: 80, level_steps, centre_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("level in 60, lower 12 cm in 80", lowered(0.12, 80, 60)),
-        ("level in 10, lower 12 cm in 80", lowered(0.12, 80, 10)),
-        ("level in 20, lower 12 cm in 80", lowered(0.12, 80, 20)),
-        ("level in 40, lower 12 cm in 80", lowered(0.12, 80, 40)),
+        ("lower 12 cm in 80", lowered(0, 0)),
+        ("centre in 20, lower 12 cm in 80", lowered(0, 20)),
+        ("level in 40, lower 12 cm in 80", lowered(40, 0)),
+        ("level in 40, centre in 20, lower 12 cm in 80", lowered(40, 20)),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();

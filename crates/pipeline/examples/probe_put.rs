@@ -1,7 +1,7 @@
 //! Diagnostic: run a stack chain up to the put, then try several put variants from the same hand-over state
 //! (restored from a snapshot) and count how often each stacks cube A on B.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes> [v]
-//! (`v`: print where cube A ended after each variant; `vv`: also trace every step of the first variant)
+//! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes> [v | vv [k]]
+//! (`v`: print where cube A ended after each variant; `vv [k]`: also trace every step of variant k, default 0)
 use skillchain_pipeline::rollout::{run_put, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;
@@ -13,10 +13,13 @@ mod common;
 
 /// A put variant: a label and what it changes in the run's put stage.
 type Variant = (&'static str, fn(&mut PutSkill));
-const VARIANTS: [Variant; 6] = [
+const VARIANTS: [Variant; 9] = [
     ("as configured", |_| {}),
     ("no retreat", |p| p.retreat_steps = 0),
     ("open 20 steps", |p| p.open_steps = 20),
+    ("level in 10, then as configured", |p| p.level_steps = 10),
+    ("centre in 10, then as configured", |p| p.centre_steps = 10),
+    ("centre in 20, then as configured", |p| p.centre_steps = 20),
     ("lower 5 mm in 5 (impedance 1000/40)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (0.005, 5, 1000.0, 40.0)),
     ("lower 1 cm in 10 (impedance 1000/40)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (0.01, 10, 1000.0, 40.0)),
     ("lower 0 cm in 10 (impedance 1000/40: settle)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (1e-9, 10, 1000.0, 40.0)),
@@ -43,6 +46,7 @@ fn main() {
     let episodes: u64 = args[2].parse().unwrap();
     let verbose = args.len() > 3;
     let trace = args.get(3).is_some_and(|a| a == "vv");
+    let traced: usize = args.get(4).map_or(0, |a| a.parse().unwrap());
     let task = TaskKind::Stack;
     let (cfg, put) = common::load_run(&dir, task, "put");
     let stages = cfg.chains.of(task);
@@ -62,7 +66,7 @@ fn main() {
             let label = v.0;
             env.restore(&before).unwrap();
             let o = run_put(&mut env, &variant(base, v), &mut |en, t| {
-                if trace && k == 4 {
+                if trace && k == traced {
                     print_step(en, t);
                 }
             })

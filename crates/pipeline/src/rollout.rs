@@ -145,16 +145,30 @@ fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, 
     Ok(None)
 }
 
-/// The put's lowering: the grip site follows a vertical line `lower_distance` long at a constant rate over
-/// `lower_steps`, gripper closed, each step's joint target one damped least-squares IK step from the
-/// current pose to the line (orientation kept), tracked by the joint impedance `lower_kp`/`lower_kd`
-/// evaluated every substep; `Some(steps run)` if the physics diverged.
+/// The put's lowering: the grip site goes `lower_distance` straight down over `lower_steps`
+/// (`follow_line`); `Some(steps run)` if the physics diverged.
 fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, s, t0, hook)
+}
+
+/// The put's centring: over `centre_steps` the hand moves horizontally by the held object's offset from
+/// where it is placed (cube B's axis, the peg's), so that the object rather than the grip site is over
+/// it; `Some(steps run)` if the physics diverged.
+fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let (Some(object), Some(target)) = (held_object(env), placement_target(env)) else { return Ok(None) };
+    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, s, t0, hook)
+}
+
+/// The grip site follows the straight line from where it is to `delta` away at a constant rate over
+/// `steps`, gripper closed, each step's joint target one damped least-squares IK step from the current
+/// pose to the line (orientation kept), tracked by the joint impedance `lower_kp`/`lower_kd` evaluated
+/// every substep; `Some(steps run)` if the physics diverged.
+fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
-    for t in 0..s.lower_steps {
-        let depth = s.lower_distance * (t + 1) as f64 / s.lower_steps as f64;
+    for t in 0..steps {
+        let f = (t + 1) as f64 / steps as f64;
         let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&orientation, &env.sim().grip_mat()));
-        let twist = [start[0] - p[0], start[1] - p[1], start[2] - depth - p[2], rot[0], rot[1], rot[2]];
+        let twist = [start[0] + f * delta[0] - p[0], start[1] + f * delta[1] - p[1], start[2] + f * delta[2] - p[2], rot[0], rot[1], rot[2]];
         let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
         let target = std::array::from_fn(|i| q[i] + dq[i]);
         match env.step_impedance(JointImpedance { target, kp: s.lower_kp, kd: s.lower_kd }, 1.0) {
@@ -198,6 +212,15 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
     Ok(None)
 }
 
+/// Where a put places its object: cube B's centre, or the peg's; `None` for the door.
+fn placement_target(env: &TaskEnv) -> Option<[f64; 3]> {
+    match env.quantities().objects {
+        Objects::Nut { peg_pos, .. } => Some(peg_pos),
+        Objects::Stack { base, .. } => Some(base.pos),
+        _ => None,
+    }
+}
+
 /// Pose of the object a put places (the nut, or cube A); `None` for the door.
 fn held_object(env: &TaskEnv) -> Option<Pose> {
     match env.quantities().objects {
@@ -220,13 +243,13 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     Ok(StageOutcome { success: env.quantities().grasping, steps: s.settle_steps + s.close_steps, unstable: false })
 }
 
-/// Scripted put: hold still (gripper closed), lower straight down, open, back away with one joint, then
-/// check the placed state.
+/// Scripted put: hold still (gripper closed), level the object, centre it over its target, lower straight
+/// down, open, back away with one joint, then check the placed state.
 ///
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    let total = s.settle_steps + s.level_steps + s.lower_steps + s.open_steps + s.retreat_steps;
+    let total = s.settle_steps + s.level_steps + s.centre_steps + s.lower_steps + s.open_steps + s.retreat_steps;
     let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
     let held = s.hold_kp > 0.0 || s.hold_kd > 0.0;
     let still = |env: &TaskEnv| if held { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
@@ -237,10 +260,14 @@ pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEn
         return unstable(steps);
     }
     let levelled = s.settle_steps + s.level_steps;
-    if let Some(steps) = lower(env, s, levelled, hook)? {
+    if let Some(steps) = centre(env, s, levelled, hook)? {
         return unstable(steps);
     }
-    let (lowered, opened) = (levelled + s.lower_steps, levelled + s.lower_steps + s.open_steps);
+    let centred = levelled + s.centre_steps;
+    if let Some(steps) = lower(env, s, centred, hook)? {
+        return unstable(steps);
+    }
+    let (lowered, opened) = (centred + s.lower_steps, centred + s.lower_steps + s.open_steps);
     let retreat = ArmHold::Joint(s.retreat_joint - 1, s.retreat_action);
     for (gripper, arm, steps, t0) in [(-1.0, still(env), s.open_steps, lowered), (-1.0, retreat, s.retreat_steps, opened)] {
         if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {

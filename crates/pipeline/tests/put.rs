@@ -101,3 +101,26 @@ fn levelling_without_stiffness_is_refused_by_validation() {
     assert!(err.contains("level_steps"), "{err}");
     assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
 }
+
+#[test]
+fn centring_moves_the_hand_horizontally_by_the_held_object_offset_from_its_target() {
+    let put = PutSkill { centre_steps: 20, lower_kp: 1000.0, lower_kd: 40.0, open_steps: 0, ..stack_put() };
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    env.reset(3);
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
+    // Cube A 3 cm beside cube B's axis (x +2 cm, y -2 cm) and 10 cm up: the hand must move by (-2, +2) cm.
+    let qb = h.cube_b.qpos;
+    let b: [f64; 3] = std::array::from_fn(|i| env.sim().data().qpos()[qb + i]);
+    let qa = h.cube_a.qpos;
+    env.sim_mut().data_mut().qpos_mut()[qa..qa + 7].copy_from_slice(&[b[0] + 0.02, b[1] - 0.02, b[2] + 0.1, 1.0, 0.0, 0.0, 0.0]);
+    env.sim_mut().forward();
+    let (p0, r0) = (env.sim().grip_pos(), env.sim().grip_mat());
+    let out = run_put(&mut env, &put, &mut |_, _| {}).unwrap();
+    let (p1, r1) = (env.sim().grip_pos(), env.sim().grip_mat());
+    assert_eq!(out.steps, 20);
+    let moved = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
+    // Measured: (-19.5, +19.5, -0.05) mm, orientation kept within 0.3 mrad.
+    assert!((moved[0] + 0.02).abs() < 0.003 && (moved[1] - 0.02).abs() < 0.003, "moved {moved:?}");
+    assert!(moved[2].abs() < 0.003, "height kept: {moved:?}");
+    assert!(ik::rotation_error(&r0, &r1).iter().map(|v| v * v).sum::<f64>().sqrt() < 0.02, "orientation kept");
+}

@@ -191,6 +191,13 @@ pub struct PutSkill {
     /// tilted square nut jams on its peg's top. Tracked like the lowering (IK under `lower_kp`/`lower_kd`).
     #[serde(default)]
     pub level_steps: usize,
+    /// After levelling and before lowering, move the hand horizontally over this many control steps by the
+    /// held object's offset from where it is placed (cube B's axis, the peg's), so that the object rather
+    /// than the grip site is centred over it (our extension; default 0 = no centring). The learned
+    /// reach-over and assembly hand over on the grip site's (or nut's) box, and a cube held off-centre in the
+    /// grasp can hand over 4 cm beside cube B. Tracked like the lowering.
+    #[serde(default)]
+    pub centre_steps: usize,
     /// Control steps the lowering takes (the line is followed at a constant rate).
     #[serde(default)]
     pub lower_steps: usize,
@@ -273,7 +280,7 @@ impl Skill {
                 let lowers = s.lower_distance > 0.0;
                 ok([s.lower_kp, s.lower_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "lower_kp/lower_kd", "must be finite and >= 0")?;
                 ok(!lowers || (s.lower_steps >= 1 && s.lower_kp > 0.0), "lower_steps/lower_kp", "must be >= 1 and > 0 when lower_distance > 0")?;
-                ok(s.level_steps == 0 || s.lower_kp > 0.0, "level_steps/lower_kp", "lower_kp must be > 0 when level_steps > 0")?;
+                ok(s.level_steps + s.centre_steps == 0 || s.lower_kp > 0.0, "level_steps/centre_steps/lower_kp", "lower_kp must be > 0 when levelling or centring")?;
                 thr("xy_tolerance/z_tolerance", &[s.xy_tolerance, s.z_tolerance])
             }
         }
