@@ -7,7 +7,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 ensure_osmesa() {
-  if ldconfig -p 2>/dev/null | grep -q 'libOSMesa\.so'; then return 0; fi
+  # grep reads all of ldconfig's output: with -q it could exit first, and under pipefail the SIGPIPE
+  # that ldconfig then gets made the check fail (and re-run apt-get) on machines that have the library.
+  if ldconfig -p 2>/dev/null | grep 'libOSMesa\.so' >/dev/null; then return 0; fi
   local sudo=""
   if [ "$(id -u)" != 0 ]; then
     if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then sudo="sudo -n"; else

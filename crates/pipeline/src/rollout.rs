@@ -4,7 +4,7 @@ use skillchain_rl::Policy;
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::objects::ObjectHandles;
-use skillchain_tasks::quantities::{Objects, Pose};
+use skillchain_tasks::quantities::{Objects, Pose, Quantities};
 use skillchain_tasks::skills::{evaluate, put_success, GraspSkill, PutSkill, Skill};
 use skillchain_tasks::TaskEnv;
 
@@ -148,7 +148,7 @@ fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, 
 /// The put's lowering: the grip site goes `lower_distance` straight down over `lower_steps`
 /// (`follow_line`); `Some(steps run)` if the physics diverged.
 fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, s, t0, hook)
+    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
 }
 
 /// The put's centring: over `centre_steps` the hand moves horizontally by the held object's offset from
@@ -156,14 +156,14 @@ fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
 /// it; `Some(steps run)` if the physics diverged.
 fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (Some(object), Some(target)) = (held_object(env), placement_target(env)) else { return Ok(None) };
-    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, s, t0, hook)
+    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
 }
 
 /// The grip site follows the straight line from where it is to `delta` away at a constant rate over
-/// `steps`, gripper closed, each step's joint target one damped least-squares IK step from the current
-/// pose to the line (orientation kept), tracked by the joint impedance `lower_kp`/`lower_kd` evaluated
-/// every substep; `Some(steps run)` if the physics diverged.
-fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+/// `steps`, each step's joint target one damped least-squares IK step from the current pose to the line
+/// (orientation kept), tracked by the joint impedance `(kp, kd)` evaluated every substep, with the given
+/// gripper command; `Some(steps run)` if the physics diverged.
+fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, (kp, kd, gripper): (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
     for t in 0..steps {
         let f = (t + 1) as f64 / steps as f64;
@@ -171,7 +171,7 @@ fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, s: &PutSkill, t
         let twist = [start[0] + f * delta[0] - p[0], start[1] + f * delta[1] - p[1], start[2] + f * delta[2] - p[2], rot[0], rot[1], rot[2]];
         let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
         let target = std::array::from_fn(|i| q[i] + dq[i]);
-        match env.step_impedance(JointImpedance { target, kp: s.lower_kp, kd: s.lower_kd }, 1.0) {
+        match env.step_impedance(JointImpedance { target, kp, kd }, gripper) {
             Ok(()) => {}
             Err(SimError::Unstable { .. }) => return Ok(Some(t0 + t + 1)),
             Err(e) => return Err(e),
@@ -235,12 +235,30 @@ fn held_object(env: &TaskEnv) -> Option<Pose> {
 /// # Errors
 /// Simulation errors other than instability.
 pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
-    for (gripper, steps, t0) in [(-1.0, s.settle_steps, 0), (1.0, s.close_steps, s.settle_steps)] {
-        if let Some(steps) = hold(env, gripper, ArmHold::Free, steps, t0, hook)? {
-            return Ok(StageOutcome { success: false, steps, unstable: true });
+    let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
+    if let Some(steps) = hold(env, -1.0, ArmHold::Free, s.settle_steps, 0, hook)? {
+        return unstable(steps);
+    }
+    if let Some(point) = grasp_point(&env.quantities()).filter(|_| s.centre_steps > 0) {
+        let p = env.sim().grip_pos();
+        let delta = [point[0] - p[0], point[1] - p[1], point[2] - p[2]];
+        if let Some(steps) = follow_line(env, delta, s.centre_steps, (s.centre_kp, s.centre_kd, -1.0), s.settle_steps, hook)? {
+            return unstable(steps);
         }
     }
-    Ok(StageOutcome { success: env.quantities().grasping, steps: s.settle_steps + s.close_steps, unstable: false })
+    let closing = s.settle_steps + s.centre_steps;
+    if let Some(steps) = hold(env, 1.0, ArmHold::Free, s.close_steps, closing, hook)? {
+        return unstable(steps);
+    }
+    Ok(StageOutcome { success: env.quantities().grasping, steps: closing + s.close_steps, unstable: false })
+}
+
+/// Where a grasp closes: the door handle, cube A's centre, the nut handle.
+fn grasp_point(q: &Quantities) -> Option<[f64; 3]> {
+    match &q.objects {
+        Objects::Door { handle_pos, .. } | Objects::Nut { handle_pos, .. } => Some(*handle_pos),
+        Objects::Stack { block, .. } => Some(block.pos),
+    }
 }
 
 /// Scripted put: hold still (gripper closed), level the object, centre it over its target, lower straight

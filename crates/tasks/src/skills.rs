@@ -148,6 +148,18 @@ pub struct GraspSkill {
     /// slide past the pads.
     #[serde(default)]
     pub settle_steps: usize,
+    /// Before closing, move the grip site straight onto the grasp point (the door handle, cube A's centre,
+    /// the nut handle) over this many control steps, gripper open, orientation kept (our extension; default
+    /// 0 = close where the reach handed over). A reach succeeds anywhere in its box (Eq. 12: 8.7 mm per axis
+    /// for the door), and a door reach that hands over above the lever rather than below it failed 81 of 200
+    /// grasps. Tracked by damped least-squares IK under the joint impedance `centre_kp`/`centre_kd`.
+    #[serde(default)]
+    pub centre_steps: usize,
+    /// Joint stiffness (N m/rad) and damping (N m s/rad) of that impedance (required > 0 when centring).
+    #[serde(default)]
+    pub centre_kp: f64,
+    #[serde(default)]
+    pub centre_kd: f64,
 }
 
 /// What a put checks after releasing.
@@ -271,7 +283,11 @@ impl Skill {
                 thr("success_yaw/success_tilt/success_speed", &[s.success_yaw, s.success_tilt, s.success_speed].iter().flatten().copied().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
-            Skill::Grasp(s) => ok(s.close_steps >= 1, "close_steps", "must be >= 1"),
+            Skill::Grasp(s) => {
+                ok(s.close_steps >= 1, "close_steps", "must be >= 1")?;
+                ok([s.centre_kp, s.centre_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "centre_kp/centre_kd", "must be finite and >= 0")?;
+                ok(s.centre_steps == 0 || s.centre_kp > 0.0, "centre_steps/centre_kp", "centre_kp must be > 0 when centre_steps > 0")
+            }
             Skill::Put(s) => {
                 ok((1..=7).contains(&s.retreat_joint), "retreat_joint", "must be a joint number 1..=7")?;
                 ok(s.retreat_action.is_finite() && s.retreat_action.abs() <= 1.0, "retreat_action", "must be in [-1, 1]")?;
