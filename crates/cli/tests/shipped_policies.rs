@@ -5,23 +5,29 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp" and
-/// "put" the scripted stages (no policy file). Floors are
-/// modest (RESULTS.md has the full 4 x 500 evaluations: door chain 98.6 %, stack 72.5 %, nut-round 61.2 %,
-/// nut-square 12.8 %, whose part-trained assembly has no floor).
+/// "put" the scripted stages (no policy file). Floors sit below what the 10 smoke episodes (seed 77) score
+/// and above what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
+/// evaluations: door chain 100 %, stack 88.35 %, nut-round 63.6 %, nut-square 41.2 %). The door grasp and
+/// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
+/// put fails without its levelling (smoke: 3 of 4 puts seated against 4 of 4).
 const FLOORS: &[(&str, &str, f64)] = &[
-    ("door", "reach", 0.8),
-    ("door", "pull", 0.8),
-    ("door", "chain", 0.7),
+    ("door", "reach", 0.9),
+    ("door", "grasp", 0.9),
+    ("door", "pull", 0.9),
+    ("door", "chain", 0.9),
     ("stack", "reach-above", 0.7),
     ("stack", "reach-over", 0.7),
-    ("stack", "chain", 0.4),
+    ("stack", "put", 0.7),
+    ("stack", "chain", 0.6),
     ("nut-round", "reach-above", 0.7),
     ("nut-round", "align", 0.7),
     ("nut-round", "assemble", 0.5),
-    ("nut-round", "put", 0.6),
-    ("nut-round", "chain", 0.5),
+    ("nut-round", "put", 0.7),
+    ("nut-round", "chain", 0.6),
     ("nut-square", "reach-above", 0.7),
     ("nut-square", "reach-handle", 0.7),
+    ("nut-square", "put", 0.8),
+    ("nut-square", "chain", 0.3),
 ];
 
 #[test]
