@@ -169,16 +169,24 @@ fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, (kp, kd, grippe
         let f = (t + 1) as f64 / steps as f64;
         let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&orientation, &env.sim().grip_mat()));
         let twist = [start[0] + f * delta[0] - p[0], start[1] + f * delta[1] - p[1], start[2] + f * delta[2] - p[2], rot[0], rot[1], rot[2]];
-        let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
-        let target = std::array::from_fn(|i| q[i] + dq[i]);
-        match env.step_impedance(JointImpedance { target, kp, kd }, gripper) {
-            Ok(()) => {}
-            Err(SimError::Unstable { .. }) => return Ok(Some(t0 + t + 1)),
-            Err(e) => return Err(e),
+        if !track_twist(env, &twist, (kp, kd, gripper))? {
+            return Ok(Some(t0 + t + 1));
         }
         hook(env, t0 + t);
     }
     Ok(None)
+}
+
+/// One control step towards the grip-site `twist` (linear m, rotation vector rad): a damped least-squares
+/// IK step gives the joint target, which the joint impedance `(kp, kd)` tracks every substep with the
+/// given gripper command; false if the physics diverged.
+fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64, f64)) -> Result<bool, SimError> {
+    let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), twist, ik::DAMPING));
+    match env.step_impedance(JointImpedance { target: std::array::from_fn(|i| q[i] + dq[i]), kp, kd }, gripper) {
+        Ok(()) => Ok(true),
+        Err(SimError::Unstable { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
 }
 
 /// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
@@ -201,11 +209,8 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
         let (goal_mat, lever) = (math::mat_mul(&turn, &hand_mat), math::mat_vec(&turn, &arm));
         let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
         let twist = [object.pos[0] + lever[0] - p[0], object.pos[1] + lever[1] - p[1], object.pos[2] + lever[2] - p[2], rot[0], rot[1], rot[2]];
-        let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), &twist, ik::DAMPING));
-        match env.step_impedance(JointImpedance { target: std::array::from_fn(|i| q[i] + dq[i]), kp: s.lower_kp, kd: s.lower_kd }, 1.0) {
-            Ok(()) => {}
-            Err(SimError::Unstable { .. }) => return Ok(Some(t0 + t + 1)),
-            Err(e) => return Err(e),
+        if !track_twist(env, &twist, (s.lower_kp, s.lower_kd, 1.0))? {
+            return Ok(Some(t0 + t + 1));
         }
         hook(env, t0 + t);
     }
@@ -239,8 +244,8 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     if let Some(steps) = hold(env, -1.0, ArmHold::Free, s.settle_steps, 0, hook)? {
         return unstable(steps);
     }
-    if let Some(point) = grasp_point(&env.quantities()).filter(|_| s.centre_steps > 0) {
-        let p = env.sim().grip_pos();
+    if s.centre_steps > 0 {
+        let (point, p) = (grasp_point(&env.quantities()), env.sim().grip_pos());
         let delta = [point[0] - p[0], point[1] - p[1], point[2] - p[2]];
         if let Some(steps) = follow_line(env, delta, s.centre_steps, (s.centre_kp, s.centre_kd, -1.0), s.settle_steps, hook)? {
             return unstable(steps);
@@ -254,10 +259,10 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
 }
 
 /// Where a grasp closes: the door handle, cube A's centre, the nut handle.
-fn grasp_point(q: &Quantities) -> Option<[f64; 3]> {
+fn grasp_point(q: &Quantities) -> [f64; 3] {
     match &q.objects {
-        Objects::Door { handle_pos, .. } | Objects::Nut { handle_pos, .. } => Some(*handle_pos),
-        Objects::Stack { block, .. } => Some(block.pos),
+        Objects::Door { handle_pos, .. } | Objects::Nut { handle_pos, .. } => *handle_pos,
+        Objects::Stack { block, .. } => block.pos,
     }
 }
 
