@@ -34,7 +34,8 @@ fn main() {
             if i == k && out.success {
                 speed = Some(grip_speed(&env));
                 if let Skill::Reach(r) = &stage.skill {
-                    let (q, t) = (env.quantities(), reach_point(r.target, &r.offset, &env.quantities()).unwrap());
+                    let q = env.quantities();
+                    let t = reach_point(r.target, &r.offset, &q).unwrap();
                     err = Some([0, 1, 2].map(|a| ((q.ee.pos[a] - t[a]) * 1000.0).round()));
                 }
             }

@@ -155,7 +155,7 @@ fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
 /// where it is placed (cube B's axis, the peg's), so that the object rather than the grip site is over
 /// it; `Some(steps run)` if the physics diverged.
 fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    let (Some(object), Some(target)) = (held_object(env), placement_target(env)) else { return Ok(None) };
+    let Some((object, target)) = placed_object(&env.quantities()) else { return Ok(None) };
     follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
 }
 
@@ -194,7 +194,7 @@ fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64
 /// is one damped least-squares IK step to the interpolated hand pose, tracked by the lowering's
 /// impedance; `Some(steps run)` if the physics diverged. Does nothing for an object already level.
 fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    let Some(object) = held_object(env) else { return Ok(None) };
+    let Some((object, _)) = placed_object(&env.quantities()) else { return Ok(None) };
     let (hand_pos, hand_mat, object_mat) = (env.sim().grip_pos(), env.sim().grip_mat(), math::quat_to_mat(&object.quat));
     let up = [object_mat[2], object_mat[5], object_mat[8]];
     let axis = [up[1], -up[0], 0.0]; // up x world z
@@ -217,21 +217,13 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
     Ok(None)
 }
 
-/// Where a put places its object: cube B's centre, or the peg's; `None` for the door.
-fn placement_target(env: &TaskEnv) -> Option<[f64; 3]> {
-    match env.quantities().objects {
-        Objects::Nut { peg_pos, .. } => Some(peg_pos),
-        Objects::Stack { base, .. } => Some(base.pos),
-        _ => None,
-    }
-}
-
-/// Pose of the object a put places (the nut, or cube A); `None` for the door.
-fn held_object(env: &TaskEnv) -> Option<Pose> {
-    match env.quantities().objects {
-        Objects::Nut { nut, .. } => Some(nut),
-        Objects::Stack { block, .. } => Some(block),
-        _ => None,
+/// The object a put places (the nut, or cube A) and where it goes (the peg's centre, cube B's); `None`
+/// for the door.
+fn placed_object(q: &Quantities) -> Option<(Pose, [f64; 3])> {
+    match &q.objects {
+        Objects::Nut { nut, peg_pos, .. } => Some((nut.clone(), *peg_pos)),
+        Objects::Stack { block, base } => Some((block.clone(), base.pos)),
+        Objects::Door { .. } => None,
     }
 }
 
