@@ -87,7 +87,7 @@ fn main() {
         {
             let q = env.quantities();
             let Objects::Nut { nut_rpy, .. } = &q.objects else { panic!("nut task") };
-            println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0));
+            println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}, wrist {:.2} rad", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0), env.sim().arm_q()[6]);
         }
         let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
             if lost.is_none() && !en.quantities().grasping {
@@ -109,6 +109,11 @@ fn main() {
         let hand_tilt = skillchain_tasks::skills::tool_down_cosine(&q.ee.quat).clamp(-1.0, 1.0).acos();
         println!("episode {e}: success {} steps {} nut - target {err:?} mm, dyaw {dyaw:+.2}, roll/pitch {tilt:?}, hand tilt {hand_tilt:.2}, grasping {}", o.success, o.steps, q.grasping);
         if o.success {
+            try_puts(&mut env, &stages[k + 1].skill, e);
+        } else if q.grasping {
+            let (arm, range) = (env.sim().arm_q(), env.sim().handles().arm_range);
+            let at_limit: Vec<usize> = (0..7).filter(|&j| arm[j] < range[j][0] + 0.05 || arm[j] > range[j][1] - 0.05).map(|j| j + 1).collect();
+            println!("  episode {e}: failed holding the nut, joints at a limit {at_limit:?}, nut contacts {:?}", common::contact_names(&env, "nut"));
             try_puts(&mut env, &stages[k + 1].skill, e);
         }
     }

@@ -1,6 +1,6 @@
 //! Diagnostic: run a chain up to a trained reach stage, then the reach for its full horizon, and print the
 //! final per-axis errors (m) to its target and whether the object is still held, with the error (mm) it
-//! started from.
+//! started from and, for the stack, the cubes' distance and the fingers' angle to the line between them.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
 use skillchain_pipeline::rollout::{run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
@@ -32,13 +32,28 @@ fn main() {
             }
             _ => [0.0; 3],
         };
+        let geometry = stack_geometry(&env);
         let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), StageLimits { horizon: 300, stop_on_success: true, deterministic: true }, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Reach(r) = &stages[k].skill {
             let t = reach_point(r.target, &r.offset, &q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
             let contacts = common::contact_names(&env, "");
-            println!("episode {e}: start {start:?} mm, success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
+            println!("episode {e}: start {start:?} mm, {geometry} success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
         }
     }
 }
+
+/// For the stack: the cubes' xy distance (mm) and the angle (deg, 0..90) between the fingers' closing axis
+/// and the line from cube A to cube B, at the reach's start (a small angle points a finger at B).
+fn stack_geometry(env: &TaskEnv) -> String {
+    let q = env.quantities();
+    let skillchain_tasks::quantities::Objects::Stack { block, base } = &q.objects else { return String::new() };
+    let r = env.sim().grip_mat();
+    let (fx, fy) = (r[1], r[4]);
+    let (dx, dy) = (base.pos[0] - block.pos[0], base.pos[1] - block.pos[1]);
+    let dist = dx.hypot(dy);
+    let cos = ((fx * dx + fy * dy) / (fx.hypot(fy) * dist)).abs().min(1.0);
+    format!("ab {:.0} mm finger-to-b {:.0} deg", dist * 1000.0, cos.acos().to_degrees())
+}
+

@@ -236,7 +236,7 @@ fn validate_chain(task: TaskKind, stages: &[StageConfig], env_cfg: &EnvConfig) -
         if stages[..i].iter().any(|o| o.name == s.name) {
             return Err(invalid(stage_key, "duplicate stage name"));
         }
-        if s.skill.is_learned() && skillchain_tasks::skills::evaluate(&s.skill, &q).is_none() {
+        if !s.skill.applies_to(&q) {
             return Err(invalid(stage_key, format!("skill does not apply to the {task} scene")));
         }
         s.skill.validate().map_err(|reason| invalid(&stage_key, reason))?;

@@ -6,6 +6,7 @@ pub mod curves;
 pub mod eval;
 pub mod plot;
 pub mod rollout;
+pub mod scripted;
 pub mod selection;
 pub mod stage_env;
 pub mod start_states;

@@ -8,6 +8,7 @@ pub mod objects;
 pub mod observation;
 pub mod quantities;
 pub mod scenes;
+pub mod scripted;
 pub mod skills;
 pub mod task;
 

@@ -2,7 +2,7 @@
 use approx::assert_relative_eq;
 use skillchain_tasks::chains::default_chain;
 use skillchain_tasks::quantities::{EndEffector, Objects, Pose, Quantities};
-use skillchain_tasks::skills::{energy_reward, evaluate, put_success, Skill};
+use skillchain_tasks::skills::{energy_reward, evaluate, fingers_across_turn, put_success, OrientSkill, Skill};
 use skillchain_tasks::TaskKind;
 use std::f64::consts::PI;
 
@@ -209,4 +209,38 @@ fn stacked_put_check() {
 fn skills_that_do_not_fit_the_scene_are_refused() {
     let turn = skill(TaskKind::Door, "turn");
     assert!(evaluate(&turn, &nut_q([0.0; 3], [0.0; 3], 0.0)).is_none());
+}
+
+fn stack_q(block: [f64; 3], base: [f64; 3]) -> Quantities {
+    let pose = |pos| Pose { pos, quat: [1.0, 0.0, 0.0, 0.0] };
+    Quantities { ee: ee([0.0; 3], [0.0; 3]), objects: Objects::Stack { block: pose(block), base: pose(base) }, grasping: false, actuator_force_abs_sum: 0.0 }
+}
+
+#[test]
+fn finger_orientation_turn_squares_the_fingers_to_the_line_between_the_cubes() {
+    // B lies along +x from A, so square fingers close along y.
+    let q = stack_q([0.1, 0.0, 0.82], [0.2, 0.0, 0.825]);
+    assert_relative_eq!(fingers_across_turn(&q, [0.0, 1.0]).unwrap(), 0.0, epsilon = 1e-12);
+    assert_relative_eq!(fingers_across_turn(&q, [0.0, -2.0]).unwrap(), 0.0, epsilon = 1e-12);
+    assert_relative_eq!(fingers_across_turn(&q, [1.0, 1.0]).unwrap(), PI / 4.0, epsilon = 1e-12);
+    assert_relative_eq!(fingers_across_turn(&q, [-1.0, 1.0]).unwrap(), -PI / 4.0, epsilon = 1e-12);
+    // Fingers pointing at B: a quarter turn (either way; the range is (-pi/2, pi/2]).
+    assert_relative_eq!(fingers_across_turn(&q, [1.0, 0.0]).unwrap(), PI / 2.0, epsilon = 1e-12);
+    // B diagonally behind A (line at -135 deg): square fingers lie at -45 deg (or 135 deg).
+    let diagonal = stack_q([0.0, 0.0, 0.82], [-0.05, -0.05, 0.825]);
+    assert_relative_eq!(fingers_across_turn(&diagonal, [1.0, 0.0]).unwrap(), -PI / 4.0, epsilon = 1e-12);
+    assert!(fingers_across_turn(&nut_q([0.0; 3], [0.0; 3], 0.0), [1.0, 0.0]).is_none(), "no cubes");
+}
+
+#[test]
+fn finger_orientation_is_validated_and_fits_only_the_stack() {
+    let orient = OrientSkill { steps: 20, kp: 1000.0, kd: 40.0, joint_margin: 0.1 };
+    assert!(Skill::Orient(orient.clone()).validate().is_ok());
+    assert!(Skill::Orient(OrientSkill { steps: 0, ..orient.clone() }).validate().unwrap_err().contains("steps"));
+    assert!(Skill::Orient(OrientSkill { kp: 0.0, ..orient.clone() }).validate().unwrap_err().contains("kp"));
+    assert!(Skill::Orient(OrientSkill { joint_margin: f64::NAN, ..orient.clone() }).validate().unwrap_err().contains("joint_margin"));
+    let skill = Skill::Orient(orient);
+    assert!(!skill.is_learned());
+    assert!(skill.applies_to(&stack_q([0.0; 3], [0.1, 0.0, 0.0])));
+    assert!(!skill.applies_to(&nut_q([0.0; 3], [0.0; 3], 0.0)));
 }

@@ -1,0 +1,248 @@
+//! The scripted stages run on the simulation: grasp, finger orientation and put, and the IK + joint
+//! impedance motions they are made of (straight lines, rigid turns of the hand).
+use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
+use skillchain_sim::{ik, math, JointImpedance, SimError};
+use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::quantities::{Objects, Pose, Quantities};
+use skillchain_tasks::skills::{fingers_across_turn, put_success, GraspSkill, OrientSkill, PutSkill};
+use skillchain_tasks::TaskEnv;
+use std::f64::consts::PI;
+
+/// The wrist, joint 7 (0-based index).
+const WRIST: usize = 6;
+
+/// What the arm does during a scripted phase (on top of bias compensation).
+#[derive(Debug, Clone, Copy)]
+enum ArmHold {
+    /// Zero torque: the joint damping brakes the arm.
+    Free,
+    /// One joint (0-based) at a fixed action.
+    Joint(usize, f64),
+    /// Joint-space PD to a pose: (pose, kp N m/rad, kd N m s/rad), computed once per control step as an
+    /// action (what the put's `hold_kp`/`hold_kd` were tuned with); the lowering instead uses the
+    /// simulation's per-substep [`JointImpedance`].
+    Pose([f64; GRIPPER], f64, f64),
+}
+
+/// The 8-D action of one scripted step.
+fn hold_action(env: &TaskEnv, arm: ArmHold, gripper: f64) -> [f64; GRIPPER + 1] {
+    let mut a = [0.0; GRIPPER + 1];
+    a[GRIPPER] = gripper;
+    match arm {
+        ArmHold::Free => {}
+        ArmHold::Joint(j, v) => a[j] = v,
+        ArmHold::Pose(q0, kp, kd) => {
+            let (q, qd, scale) = (env.sim().arm_q(), env.sim().arm_qd(), &env.config().controller.torque_scale);
+            for i in 0..GRIPPER {
+                a[i] = ((kp * (q0[i] - q[i]) - kd * qd[i]) / scale[i]).clamp(-1.0, 1.0);
+            }
+        }
+    }
+    a
+}
+
+/// Runs `arm` with a fixed gripper command for `steps`; `Some(steps run)` if the physics diverged.
+fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    for t in 0..steps {
+        let a = hold_action(env, arm, gripper);
+        if !step_or_unstable(env, &a)? {
+            return Ok(Some(t0 + t + 1));
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
+/// The put's lowering: the grip site goes `lower_distance` straight down over `lower_steps`
+/// (`follow_line`); `Some(steps run)` if the physics diverged.
+fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+}
+
+/// The put's centring: over `centre_steps` the hand moves horizontally by the held object's offset from
+/// where it is placed (cube B's axis, the peg's), so that the object rather than the grip site is over
+/// it; `Some(steps run)` if the physics diverged.
+fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let Some((object, target)) = placed_object(&env.quantities()) else { return Ok(None) };
+    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+}
+
+/// The grip site follows the straight line from where it is to `delta` away at a constant rate over
+/// `steps`, each step's joint target one damped least-squares IK step from the current pose to the line
+/// (orientation kept), tracked by the joint impedance `(kp, kd)` evaluated every substep, with the given
+/// gripper command; `Some(steps run)` if the physics diverged.
+fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, (kp, kd, gripper): (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
+    for t in 0..steps {
+        let f = (t + 1) as f64 / steps as f64;
+        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&orientation, &env.sim().grip_mat()));
+        let twist = [start[0] + f * delta[0] - p[0], start[1] + f * delta[1] - p[1], start[2] + f * delta[2] - p[2], rot[0], rot[1], rot[2]];
+        if !track_twist(env, &twist, (kp, kd, gripper))? {
+            return Ok(Some(t0 + t + 1));
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
+/// One control step towards the grip-site `twist` (linear m, rotation vector rad): a damped least-squares
+/// IK step gives the joint target, which the joint impedance `(kp, kd)` tracks every substep with the
+/// given gripper command; false if the physics diverged.
+fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64, f64)) -> Result<bool, SimError> {
+    let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), twist, ik::DAMPING));
+    match env.step_impedance(JointImpedance { target: std::array::from_fn(|i| q[i] + dq[i]), kp, kd }, gripper) {
+        Ok(()) => Ok(true),
+        Err(SimError::Unstable { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
+/// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
+/// object's centre by the rotation that brings the object's z axis to vertical (`turn_hand`, with the
+/// lowering's impedance); `Some(steps run)` if the physics diverged. Does nothing for an object already level.
+fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let Some((object, _)) = placed_object(&env.quantities()) else { return Ok(None) };
+    let object_mat = math::quat_to_mat(&object.quat);
+    let up = [object_mat[2], object_mat[5], object_mat[8]];
+    let axis = [up[1], -up[0], 0.0]; // up x world z
+    let norm = axis[0].hypot(axis[1]);
+    if s.level_steps == 0 || norm < 1e-9 {
+        return Ok(None);
+    }
+    let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: up[2].clamp(-1.0, 1.0).acos(), pivot: object.pos };
+    turn_hand(env, &turn, s.level_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+}
+
+/// A rigid turn of the hand: by `angle` (rad) about the unit `axis` through `pivot` (world frame).
+#[derive(Debug, Clone, Copy)]
+pub struct HandTurn {
+    pub axis: [f64; 3],
+    pub angle: f64,
+    pub pivot: [f64; 3],
+}
+
+/// The hand turns at a constant rate over `steps` by `turn`; each step's joint target is one damped
+/// least-squares IK step to the interpolated hand pose, tracked by the joint impedance `(kp, kd)` with the
+/// given gripper command; `Some(steps run)` if the physics diverged.
+pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let (hand_pos, hand_mat, centre) = (env.sim().grip_pos(), env.sim().grip_mat(), turn.pivot);
+    let arm = std::array::from_fn(|i| hand_pos[i] - centre[i]);
+    for t in 0..steps {
+        let rotation = math::axis_angle_mat(&turn.axis, turn.angle * (t + 1) as f64 / steps as f64);
+        let (goal_mat, lever) = (math::mat_mul(&rotation, &hand_mat), math::mat_vec(&rotation, &arm));
+        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
+        let twist = [centre[0] + lever[0] - p[0], centre[1] + lever[1] - p[1], centre[2] + lever[2] - p[2], rot[0], rot[1], rot[2]];
+        if !track_twist(env, &twist, gains)? {
+            return Ok(Some(t0 + t + 1));
+        }
+        hook(env, t0 + t);
+    }
+    Ok(None)
+}
+
+/// The object a put places (the nut, or cube A) and where it goes (the peg's centre, cube B's); `None`
+/// for the door.
+fn placed_object(q: &Quantities) -> Option<(Pose, [f64; 3])> {
+    match &q.objects {
+        Objects::Nut { nut, peg_pos, .. } => Some((nut.clone(), *peg_pos)),
+        Objects::Stack { block, base } => Some((block.clone(), base.pos)),
+        Objects::Door { .. } => None,
+    }
+}
+
+/// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
+///
+/// # Errors
+/// Simulation errors other than instability.
+pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
+    if let Some(steps) = hold(env, -1.0, ArmHold::Free, s.settle_steps, 0, hook)? {
+        return unstable(steps);
+    }
+    if s.centre_steps > 0 {
+        let (point, p) = (grasp_point(&env.quantities()), env.sim().grip_pos());
+        let delta = [point[0] - p[0], point[1] - p[1], point[2] - p[2]];
+        if let Some(steps) = follow_line(env, delta, s.centre_steps, (s.centre_kp, s.centre_kd, -1.0), s.settle_steps, hook)? {
+            return unstable(steps);
+        }
+    }
+    let closing = s.settle_steps + s.centre_steps;
+    if let Some(steps) = hold(env, 1.0, ArmHold::Free, s.close_steps, closing, hook)? {
+        return unstable(steps);
+    }
+    Ok(StageOutcome { success: env.quantities().grasping, steps: closing + s.close_steps, unstable: false })
+}
+
+/// Where a grasp closes: the door handle, cube A's centre, the nut handle.
+fn grasp_point(q: &Quantities) -> [f64; 3] {
+    match &q.objects {
+        Objects::Door { handle_pos, .. } | Objects::Nut { handle_pos, .. } => *handle_pos,
+        Objects::Stack { block, .. } => block.pos,
+    }
+}
+
+/// Scripted put: hold still (gripper closed), level the object, centre it over its target, lower straight
+/// down, open, back away with one joint, then check the placed state.
+///
+/// # Errors
+/// Simulation errors other than instability.
+pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let total = s.settle_steps + s.level_steps + s.centre_steps + s.lower_steps + s.open_steps + s.retreat_steps;
+    let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
+    let held = s.hold_kp > 0.0 || s.hold_kd > 0.0;
+    let still = |env: &TaskEnv| if held { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
+    if let Some(steps) = hold(env, 1.0, still(env), s.settle_steps, 0, hook)? {
+        return unstable(steps);
+    }
+    if let Some(steps) = level(env, s, s.settle_steps, hook)? {
+        return unstable(steps);
+    }
+    let levelled = s.settle_steps + s.level_steps;
+    if let Some(steps) = centre(env, s, levelled, hook)? {
+        return unstable(steps);
+    }
+    let centred = levelled + s.centre_steps;
+    if let Some(steps) = lower(env, s, centred, hook)? {
+        return unstable(steps);
+    }
+    let (lowered, opened) = (centred + s.lower_steps, centred + s.lower_steps + s.open_steps);
+    let retreat = ArmHold::Joint(s.retreat_joint - 1, s.retreat_action);
+    for (gripper, arm, steps, t0) in [(-1.0, still(env), s.open_steps, lowered), (-1.0, retreat, s.retreat_steps, opened)] {
+        if let Some(steps) = hold(env, gripper, arm, steps, t0, hook)? {
+            return unstable(steps);
+        }
+    }
+    let (table_z, halves) = match env.objects() {
+        ObjectHandles::Stack(h) => (env.config().stack.table_z, (h.half_a, h.half_b)),
+        _ => (env.config().nut.table_z, (0.0, 0.0)),
+    };
+    let success = put_success(s, &env.quantities(), table_z, halves);
+    Ok(StageOutcome { success, steps: total, unstable: false })
+}
+
+/// Scripted finger orientation: the hand turns about the vertical through the grip site, gripper open, by
+/// the turn that squares the fingers to the line from cube A to cube B; of the two such turns the shorter,
+/// unless it would bring the wrist within `joint_margin` of its limit. Fails only if the physics diverged.
+///
+/// # Errors
+/// Simulation errors other than instability.
+pub fn run_orient(env: &mut TaskEnv, s: &OrientSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let r = env.sim().grip_mat();
+    // The fingers close along the grip site's y axis.
+    let Some(mut angle) = fingers_across_turn(&env.quantities(), [r[1], r[4]]) else {
+        return Ok(StageOutcome { success: true, steps: 0, unstable: false });
+    };
+    // The wrist's share of a turn about the vertical: its axis's z component (about -1 pointing down).
+    let wrist_z = env.sim().grip_jacobian()[5][WRIST];
+    let (q7, range) = (env.sim().arm_q()[WRIST], env.sim().handles().arm_range[WRIST]);
+    let inside = |turn: f64| {
+        let after = q7 + turn / wrist_z;
+        after > range[0] + s.joint_margin && after < range[1] - s.joint_margin
+    };
+    if !inside(angle) && wrist_z.abs() > f64::EPSILON {
+        angle -= PI.copysign(angle);
+    }
+    let turn = HandTurn { axis: [0.0, 0.0, 1.0], angle, pivot: env.sim().grip_pos() };
+    let unstable = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
+    Ok(StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(s.steps), unstable: unstable.is_some() })
+}
