@@ -230,3 +230,44 @@ fn a_run_resumed_into_selection_considers_the_actor_it_starts_from() {
     let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run_dir.join("reach/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["selected"]["episode"], 2, "{summary}");
 }
+
+#[test]
+fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The reach hands over at once (every state is in its box); the second reach trains from its pool of 3
+    // states, rebuilt every 2 episodes from a fresh reset stream when refreshing.
+    let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 6\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"base-block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
+    let config = |refresh: usize| {
+        let training = format!("early_stop_success = 1.01\nstart_pool_size = 3\nstart_pool_refresh_episodes = {refresh}");
+        let text = TINY.replacen("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]", 1).replace("early_stop_success = 1.01", &training) + later;
+        let path = tmp.path().join(format!("refresh_{refresh}.toml"));
+        std::fs::write(&path, text).unwrap();
+        path.to_string_lossy().to_string()
+    };
+    let (fixed, refreshed) = (config(0), config(2));
+    let stage_run = |config: &str, dir: &Path, episodes: &str, resume: bool| {
+        let out = dir.to_string_lossy();
+        let mut args = vec!["train", "stack", "--stage", "reach-again", "--config", config, "--out", &out, "--seed", "5", "--episodes", episodes];
+        if resume {
+            args.push("--resume");
+        }
+        let (ok, stdout, stderr) = run(&args);
+        assert!(ok, "train failed: {stdout}\n{stderr}");
+    };
+    let rows = |dir: &Path| -> Vec<String> {
+        let text = std::fs::read_to_string(dir.join("reach-again/train.csv")).unwrap();
+        text.lines().skip(1).map(|r| r.rsplit_once(',').unwrap().0.to_string()).collect()
+    };
+    let (plain, whole, split) = (tmp.path().join("plain"), tmp.path().join("whole"), tmp.path().join("split"));
+    for dir in [&plain, &whole, &split] {
+        train(&fixed, dir, "2", false);
+    }
+    stage_run(&fixed, &plain, "6", false);
+    stage_run(&refreshed, &whole, "6", false);
+    stage_run(&refreshed, &split, "4", false);
+    stage_run(&refreshed, &split, "6", true);
+    let (plain_rows, whole_rows) = (rows(&plain), rows(&whole));
+    assert_eq!(plain_rows[..2], whole_rows[..2], "the first pool is the same");
+    assert_ne!(plain_rows[2..], whole_rows[2..], "refreshed pools start elsewhere");
+    assert_eq!(whole_rows, rows(&split), "a resumed run refreshes as the uninterrupted one");
+}

@@ -38,7 +38,9 @@ pub struct TrainingConfig {
     pub start_pool_size: usize,
     /// Fresh attempts allowed per requested start state before giving up (default 20).
     pub start_pool_max_attempts_per_state: usize,
-    /// Rebuild the start-state pool every this many episodes; 0 keeps it for the whole run (default 0).
+    /// Rebuild the start-state pool every this many episodes from a fresh reset stream (`train::pool_seed`);
+    /// 0 keeps it for the whole run (default 0). A stage trained on 200 fixed states can reach 98 % on them
+    /// and far less on new ones (round-nut assembly: 98 % training, 82 % in the 4 x 500 evaluation).
     pub start_pool_refresh_episodes: usize,
     /// Write a checkpoint every this many episodes (default 20).
     pub checkpoint_every_episodes: usize,

@@ -79,6 +79,30 @@ pub fn stage_seed(master: u64, stage_index: usize) -> u64 {
     master.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(stage_index as u64 + 1)
 }
 
+/// Distinguishes the refreshed start pools' seed streams from the first pool's and the held-out states'.
+const POOL_REFRESH_SEED: u64 = 0x5EED_0F_F1E5_4000;
+
+/// The reset stream of the start pool a stage trains from once `episodes` episodes are done: the stage's
+/// seed until the first refresh, then one stream per refresh (`refresh_every` 0: never refreshed).
+pub fn pool_seed(seed: u64, refresh_every: usize, episodes: usize) -> u64 {
+    match episodes.checked_div(refresh_every) {
+        None | Some(0) => seed,
+        Some(k) => stage_seed(seed ^ POOL_REFRESH_SEED, k),
+    }
+}
+
+/// Replaces the start pool when `episodes` is a refresh point (`training.start_pool_refresh_episodes`).
+fn refresh_pool(req: &TrainRequest<'_>, senv: &mut StageEnv, seed: u64, episodes: usize) -> Result<(), TrainStageError> {
+    let t = &req.cfg.training;
+    if t.start_pool_refresh_episodes == 0 || episodes == 0 || !episodes.is_multiple_of(t.start_pool_refresh_episodes) {
+        return Ok(());
+    }
+    let (_, pool) = stage_pool(req, t.start_pool_size, pool_seed(seed, t.start_pool_refresh_episodes, episodes))?;
+    tracing::info!(episodes, pool = pool.states.len(), attempts = pool.attempts, "start-state pool refreshed");
+    senv.set_pool(pool);
+    Ok(())
+}
+
 /// A fresh env and `size` start states of the requested stage, handed over by the run's earlier stages
 /// from the reset stream `seed` (an empty pool for the first stage).
 pub(crate) fn stage_pool(req: &TrainRequest<'_>, size: usize, seed: u64) -> Result<(TaskEnv, StartPool), TrainStageError> {
@@ -127,6 +151,8 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         let trainer = Trainer::resume(&ckpt, &senv)?;
         let mut rows = read_csv(&csv).unwrap_or_default();
         rows.truncate(trainer.episodes() as usize);
+        let refreshed = trainer.episodes() as usize / t.start_pool_refresh_episodes.max(1) * t.start_pool_refresh_episodes;
+        refresh_pool(req, &mut senv, seed, refreshed)?;
         tracing::info!(stage = %stage.name, episodes = trainer.episodes(), "resumed from checkpoint");
         (trainer, rows)
     } else {
@@ -152,6 +178,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
             steps_to_bar = Some(summary.env_steps);
         }
         let episodes = trainer.episodes() as usize;
+        refresh_pool(req, &mut senv, seed, episodes)?;
         if let Some(sel) = selection.as_mut().filter(|_| episodes.is_multiple_of(t.select_every_episodes)) {
             sel.consider(&trainer, &dir)?;
         }
