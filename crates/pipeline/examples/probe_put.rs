@@ -13,11 +13,13 @@ mod common;
 
 /// A put variant: a label and what it changes in the run's put stage.
 type Variant = (&'static str, fn(&mut PutSkill));
-const VARIANTS: [Variant; 9] = [
+const VARIANTS: [Variant; 11] = [
     ("as configured", |_| {}),
     ("no retreat", |p| p.retreat_steps = 0),
     ("open 20 steps", |p| p.open_steps = 20),
+    ("level in 5, then as configured", |p| p.level_steps = 5),
     ("level in 10, then as configured", |p| p.level_steps = 10),
+    ("level in 20, then as configured", |p| p.level_steps = 20),
     ("centre in 10, then as configured", |p| p.centre_steps = 10),
     ("centre in 20, then as configured", |p| p.centre_steps = 20),
     ("lower 5 mm in 5 (impedance 1000/40)", |p| (p.lower_distance, p.lower_steps, p.lower_kp, p.lower_kd) = (0.005, 5, 1000.0, 40.0)),

@@ -98,12 +98,12 @@ fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64
 }
 
 /// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
-/// object's centre by the rotation that brings the object's z axis to vertical (`turn_hand`, with the
+/// object's centre by the rotation that brings its upright axis (`upright_axis`) vertical (`turn_hand`, with the
 /// lowering's impedance); `Some(steps run)` if the physics diverged. Does nothing for an object already level.
 fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    let Some((object, _)) = placed_object(&env.quantities()) else { return Ok(None) };
-    let object_mat = math::quat_to_mat(&object.quat);
-    let up = [object_mat[2], object_mat[5], object_mat[8]];
+    let q = env.quantities();
+    let Some((object, _)) = placed_object(&q) else { return Ok(None) };
+    let up = upright_axis(&q.objects, &math::quat_to_mat(&object.quat));
     let axis = [up[1], -up[0], 0.0]; // up x world z
     let norm = axis[0].hypot(axis[1]);
     if s.level_steps == 0 || norm < 1e-9 {
@@ -138,6 +138,17 @@ pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: (f64, 
         hook(env, t0 + t);
     }
     Ok(None)
+}
+
+/// The held object's axis (world frame) that levelling brings vertical: the nut's own z axis; for cube A
+/// whichever face normal points most nearly up (a cube sits flat on any face, and one turned in the grasp
+/// need not be turned back).
+fn upright_axis(objects: &Objects, object_mat: &[f64; 9]) -> [f64; 3] {
+    let column = |i: usize| [object_mat[i], object_mat[3 + i], object_mat[6 + i]];
+    let Objects::Stack { .. } = objects else { return column(2) };
+    let best = (0..3).max_by(|&a, &b| column(a)[2].abs().total_cmp(&column(b)[2].abs())).unwrap_or(2);
+    let axis = column(best);
+    if axis[2] < 0.0 { axis.map(|v| -v) } else { axis }
 }
 
 /// The object a put places (the nut, or cube A) and where it goes (the peg's centre, cube B's); `None`

@@ -66,14 +66,15 @@ fn lowering_without_stiffness_is_refused_by_validation() {
     assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
 }
 
-#[test]
-fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
-    let (steps, tilt) = (30, 0.3_f64);
+/// Levels cube A held 10 cm below the grip site, tilted `tilt` rad about world x (it falls away while the
+/// hand turns), and returns how far (m, rad) the hand ended from the pose turned by `expected` rad about x
+/// about the cube's centre, and how far it moved on its arc.
+fn level_tilted_cube(tilt: f64, expected: f64) -> (f64, f64, f64) {
+    let steps = 30;
     let put = PutSkill { level_steps: steps, lower_kp: 1000.0, lower_kd: 40.0, open_steps: 0, ..stack_put() };
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     env.reset(3);
     let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
-    // Cube A 10 cm below the grip site, tilted 0.3 rad about world x (it falls away while the hand turns).
     let (p0, r0) = (env.sim().grip_pos(), env.sim().grip_mat());
     let centre = [p0[0], p0[1], p0[2] - 0.1];
     let quat = [(tilt / 2.0).cos(), (tilt / 2.0).sin(), 0.0, 0.0];
@@ -81,15 +82,30 @@ fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
     env.sim_mut().forward();
     let out = run_put(&mut env, &put, &mut |_, _| {}).unwrap();
     assert_eq!(out.steps, steps);
-    // The cube's z axis is (0, -sin, cos): levelling turns by -0.3 rad about x, about the cube's centre.
-    let turn = math::axis_angle_mat(&[1.0, 0.0, 0.0], -tilt);
+    let turn = math::axis_angle_mat(&[1.0, 0.0, 0.0], expected);
     let lever = math::mat_vec(&turn, &[0.0, 0.0, 0.1]);
     let (goal_pos, goal_mat) = (std::array::from_fn::<f64, 3, _>(|i| centre[i] + lever[i]), math::mat_mul(&turn, &r0));
     let (p1, r1) = (env.sim().grip_pos(), env.sim().grip_mat());
     let miss = (0..3).map(|i| (p1[i] - goal_pos[i]).powi(2)).sum::<f64>().sqrt();
     let angle_miss = ik::rotation_error(&goal_mat, &r1).iter().map(|v| v * v).sum::<f64>().sqrt();
+    (miss, angle_miss, ((p1[1] - p0[1]).powi(2) + (p1[2] - p0[2]).powi(2)).sqrt())
+}
+
+#[test]
+fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
+    // The cube's z axis is (0, -sin, cos): levelling turns by -0.3 rad about x, about the cube's centre.
+    let (miss, angle_miss, arc) = level_tilted_cube(0.3, -0.3);
     // Measured: the hand moved 29 mm on its arc and ended 0.7 mm and 4.4 mrad from its goal.
-    assert!(((p1[1] - p0[1]).powi(2) + (p1[2] - p0[2]).powi(2)).sqrt() > 0.02, "the hand moved on its arc");
+    assert!(arc > 0.02, "the hand moved on its arc: {arc} m");
+    assert!(miss < 0.005, "grip site {miss} m from its goal");
+    assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
+}
+
+#[test]
+fn levelling_a_cube_brings_its_most_upright_face_normal_vertical() {
+    // Turned a quarter turn and 0.2 rad about x, the cube's y axis is 0.2 rad from vertical: levelling turns
+    // back 0.2 rad, not the 1.77 rad that would bring its z axis up.
+    let (miss, angle_miss, _) = level_tilted_cube(std::f64::consts::FRAC_PI_2 + 0.2, -0.2);
     assert!(miss < 0.005, "grip site {miss} m from its goal");
     assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
 }

@@ -68,10 +68,12 @@ pub struct PutSkill {
     /// bring the hole down over the peg's top before letting go.
     #[serde(default)]
     pub lower_distance: f64,
-    /// Before lowering, turn the hand over this many control steps so that the held object's z axis comes
-    /// vertical, rotating hand and object rigidly about the object's centre (our extension; default 0 = no
-    /// levelling). The learned nut assemblies carry the nut with the hand tilted up to 0.9 rad, and a
-    /// tilted square nut jams on its peg's top. Tracked like the lowering (IK under `lower_kp`/`lower_kd`).
+    /// Before lowering, turn the hand over this many control steps so that the held object comes upright
+    /// (the nut's z axis vertical; for cube A its most nearly upright face normal), rotating hand and object
+    /// rigidly about the object's centre (our extension; default 0 = no levelling). The learned nut
+    /// assemblies carry the nut with the hand tilted up to 0.9 rad, and a tilted square nut jams on its
+    /// peg's top; a cube tilted in the grasp topples off cube B. Tracked like the lowering (IK under
+    /// `lower_kp`/`lower_kd`).
     #[serde(default)]
     pub level_steps: usize,
     /// After levelling and before lowering, move the hand horizontally over this many control steps by the
