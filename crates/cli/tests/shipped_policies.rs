@@ -4,10 +4,10 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp" and
-/// "put" the scripted stages (no policy file). Floors sit below what the 10 smoke episodes (seed 77) score
+/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
+/// "orient" and "put" the scripted stages (no policy file). Floors sit below what the 10 smoke episodes (seed 77) score
 /// and above what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 91.05 %, nut-round 65.05 %, nut-square 47.2 %). The door grasp and
+/// evaluations: door chain 100 %, stack 97.65 %, nut-round 65.05 %, nut-square 47.2 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (smoke: 5 of 6 puts seated against 6 of 6).
 const FLOORS: &[(&str, &str, f64)] = &[
@@ -15,10 +15,12 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "grasp", 0.9),
     ("door", "pull", 0.9),
     ("door", "chain", 0.9),
-    ("stack", "reach-above", 0.7),
-    ("stack", "reach-over", 0.7),
-    ("stack", "put", 0.7),
-    ("stack", "chain", 0.6),
+    ("stack", "reach-above", 0.9),
+    ("stack", "orient", 1.0),
+    ("stack", "reach", 0.9),
+    ("stack", "reach-over", 0.9),
+    ("stack", "put", 0.9),
+    ("stack", "chain", 0.9),
     ("nut-round", "reach-above", 0.7),
     ("nut-round", "align", 0.7),
     ("nut-round", "assemble", 0.5),
@@ -35,7 +37,7 @@ fn shipped_policies_load_and_score_above_a_floor() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
-        let learned = !["chain", "grasp", "put"].contains(&stage);
+        let learned = !["chain", "grasp", "orient", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         let out = Command::new(BIN)
             .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])

@@ -1,4 +1,5 @@
-//! Diagnostic: run a chain up to a trained reach stage, then the reach for its full horizon, and print the
+//! Diagnostic: run a chain up to a trained reach stage (or any learned stage: then its end pose and the joints
+//! at a limit), then the stage for its full horizon, and print the
 //! final per-axis errors (m) to its target and whether the object is still held, with the error (mm) it
 //! started from and, for the stack, the cubes' distance and the fingers' angle to the line between them.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
@@ -40,6 +41,10 @@ fn main() {
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
             let contacts = common::contact_names(&env, "");
             println!("episode {e}: start {start:?} mm, {geometry} success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);
+        } else {
+            let (arm, range) = (env.sim().arm_q(), env.sim().handles().arm_range);
+            let at_limit: Vec<usize> = (0..7).filter(|&j| arm[j] < range[j][0] + 0.05 || arm[j] > range[j][1] - 0.05).map(|j| j + 1).collect();
+            println!("episode {e}: success {} steps {} rpy {:?} joints at a limit {at_limit:?} q {:?}", out.success, out.steps, q.ee.rpy.map(|v| (v * 100.0).round() / 100.0), arm.map(|v| (v * 100.0).round() / 100.0));
         }
     }
 }
