@@ -38,6 +38,16 @@ fn finger_to_line_deg(env: &TaskEnv) -> f64 {
 }
 
 #[test]
+fn the_fingers_close_along_the_grip_site_y_axis() {
+    let env = cube_b_at(0.0, None);
+    let [left, right] = env.sim().handles().pads.map(|g| env.sim().data().geom_xpos()[g]);
+    let r = env.sim().grip_mat();
+    let d: [f64; 3] = std::array::from_fn(|i| left[i] - right[i]);
+    let cos = (d[0] * r[1] + d[1] * r[4] + d[2] * r[7]).abs() / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    assert!(cos > 0.999, "pad-to-pad line at acos({cos}) from the grip site's y axis");
+}
+
+#[test]
 fn orientation_turns_fingers_pointing_at_cube_b_square_to_the_line_in_place() {
     let mut env = cube_b_at(0.0, None);
     assert!(finger_to_line_deg(&env) < 1.0, "set-up: fingers along the line");
