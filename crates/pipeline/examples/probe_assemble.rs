@@ -16,9 +16,9 @@ mod common;
 /// Seated puts per variant label.
 static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec::new());
 
-/// From the assembled state, runs the put as configured and without its retreat, and prints where the nut
-/// ended relative to its peg.
-fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
+/// From the assembly's end state, runs the put as configured and in variants, and prints where the nut
+/// ended relative to its peg; `counted` (the assembly succeeded) adds the outcomes to the tallies.
+fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
     let lowered = |level_steps, centre_steps| PutSkill { lower_distance: 0.12, lower_steps: 80, level_steps, centre_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
@@ -28,6 +28,9 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
         ("centre in 20, lower 12 cm in 80", lowered(0, 20)),
         ("level in 40, lower 12 cm in 80", lowered(40, 0)),
         ("level in 40, centre in 20, lower 12 cm in 80", lowered(40, 20)),
+        ("as configured, lowering 4 cm in 30", PutSkill { lower_distance: 0.04, lower_steps: 30, ..base.clone() }),
+        ("as configured, opening 20 steps", PutSkill { open_steps: 20, ..base.clone() }),
+        ("as configured, no retreat", PutSkill { retreat_steps: 0, ..base.clone() }),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();
@@ -49,6 +52,9 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64) {
         let d = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i]));
         let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
         println!("  episode {e} put {label}: seated {}, nut - peg {d:?} mm, roll/pitch {tilt:?}, contacts {:?}", o.success, common::contact_names(env, "nut"));
+        if !counted {
+            continue;
+        }
         let mut seated = SEATED.lock().unwrap();
         match seated.iter_mut().find(|(l, _)| *l == label) {
             Some((_, n)) => *n += o.success as usize,
@@ -109,12 +115,12 @@ fn main() {
         let hand_tilt = skillchain_tasks::skills::tool_down_cosine(&q.ee.quat).clamp(-1.0, 1.0).acos();
         println!("episode {e}: success {} steps {} nut - target {err:?} mm, dyaw {dyaw:+.2}, roll/pitch {tilt:?}, hand tilt {hand_tilt:.2}, grasping {}", o.success, o.steps, q.grasping);
         if o.success {
-            try_puts(&mut env, &stages[k + 1].skill, e);
+            try_puts(&mut env, &stages[k + 1].skill, e, true);
         } else if q.grasping {
             let (arm, range) = (env.sim().arm_q(), env.sim().handles().arm_range);
             let at_limit: Vec<usize> = (0..7).filter(|&j| arm[j] < range[j][0] + 0.05 || arm[j] > range[j][1] - 0.05).map(|j| j + 1).collect();
             println!("  episode {e}: failed holding the nut, joints at a limit {at_limit:?}, nut contacts {:?}", common::contact_names(&env, "nut"));
-            try_puts(&mut env, &stages[k + 1].skill, e);
+            try_puts(&mut env, &stages[k + 1].skill, e, false);
         }
     }
     println!("{ok}/{reached} assembled");
