@@ -28,6 +28,7 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
         ("centre in 20, lower 12 cm in 80", lowered(0, 20)),
         ("level in 40, lower 12 cm in 80", lowered(40, 0)),
         ("level in 40, centre in 20, lower 12 cm in 80", lowered(40, 20)),
+        ("as configured, centre in 20", PutSkill { centre_steps: 20, ..base.clone() }),
         ("as configured, lowering 4 cm in 30", PutSkill { lower_distance: 0.04, lower_steps: 30, ..base.clone() }),
         ("as configured, opening 20 steps", PutSkill { open_steps: 20, ..base.clone() }),
         ("as configured, no retreat", PutSkill { retreat_steps: 0, ..base.clone() }),
@@ -43,7 +44,8 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
                 let tilt = [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0);
                 let g = common::mm([0, 1, 2].map(|i| q.ee.pos[i] - peg_pos[i]));
                 let yaw = (nut_rpy[2] * 100.0).round() / 100.0;
-                println!("    t {t}: nut - peg {d:?} mm, grip - peg {g:?}, roll/pitch {tilt:?} yaw {yaw}, contacts {:?}", common::contact_names(en, "nut").len());
+                let arm = en.sim().arm_q().map(|v| (v * 100.0).round() / 100.0);
+                println!("    t {t}: nut - peg {d:?} mm, grip - peg {g:?}, roll/pitch {tilt:?} yaw {yaw}, contacts {:?}, q {arm:?}", common::contact_names(en, "nut").len());
             }
         })
         .unwrap();
