@@ -80,7 +80,7 @@ pub fn stage_seed(master: u64, stage_index: usize) -> u64 {
 }
 
 /// Distinguishes the refreshed start pools' seed streams from the first pool's and the held-out states'.
-const POOL_REFRESH_SEED: u64 = 0x5EED_0F_F1E5_4000;
+const POOL_REFRESH_SEED: u64 = 0x005E_ED0F_F1E5_4000;
 
 /// The reset stream of the start pool a stage trains from once `episodes` episodes are done: the stage's
 /// seed until the first refresh, then one stream per refresh (`refresh_every` 0: never refreshed).
