@@ -113,7 +113,8 @@ pub struct PutSkill {
 /// is square to the horizontal line from cube A to cube B (`fingers_across_turn`). With the cubes as close
 /// as the placement allows (6.4 cm) a reach that descends with the fingers pointing at B lands a finger on
 /// B: with the cubes under 8 cm apart, 9 of 21 shipped reaches failed that started with the fingers within
-/// 30 deg of the line, none of 23 that started more than 60 deg from it (`examples/probe_reach`). Tracked by damped least-squares IK under the joint impedance `kp`/`kd`.
+/// 30 deg of the line, none of 23 that started more than 60 deg from it (`examples/probe_reach`). Tracked
+/// by damped least-squares IK under the joint impedance `kp`/`kd`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OrientSkill {
