@@ -55,10 +55,9 @@ fn stack_geometry(env: &TaskEnv) -> String {
     let q = env.quantities();
     let skillchain_tasks::quantities::Objects::Stack { block, base } = &q.objects else { return String::new() };
     let r = env.sim().grip_mat();
-    let (fx, fy) = (r[1], r[4]);
-    let (dx, dy) = (base.pos[0] - block.pos[0], base.pos[1] - block.pos[1]);
-    let dist = dx.hypot(dy);
-    let cos = ((fx * dx + fy * dy) / (fx.hypot(fy) * dist)).abs().min(1.0);
-    format!("ab {:.0} mm finger-to-b {:.0} deg", dist * 1000.0, cos.acos().to_degrees())
+    // The fingers are square to the line after the turn that squares them: their angle to it is 90 deg less.
+    let turn = skillchain_tasks::skills::fingers_across_turn(&q, [r[1], r[4]]).unwrap_or_default();
+    let dist = (base.pos[0] - block.pos[0]).hypot(base.pos[1] - block.pos[1]);
+    format!("ab {:.0} mm finger-to-b {:.0} deg", dist * 1000.0, 90.0 - turn.abs().to_degrees())
 }
 

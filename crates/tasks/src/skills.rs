@@ -160,7 +160,7 @@ impl Skill {
     pub fn applies_to(&self, q: &Quantities) -> bool {
         match self {
             Skill::Grasp(_) | Skill::Put(_) => true,
-            Skill::Orient(_) => fingers_across_turn(q, [1.0, 0.0]).is_some(),
+            Skill::Orient(_) => matches!(q.objects, Objects::Stack { .. }),
             _ => evaluate(self, q).is_some(),
         }
     }
