@@ -68,16 +68,25 @@ fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut 
 }
 
 /// The grip site follows the straight line from where it is to `delta` away at a constant rate over
-/// `steps`, each step's joint target one damped least-squares IK step from the current pose to the line
-/// (orientation kept), tracked by the joint impedance `(kp, kd)` evaluated every substep, with the given
-/// gripper command; `Some(steps run)` if the physics diverged.
-fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, (kp, kd, gripper): (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+/// `steps`, orientation kept (`follow_path`); `Some(steps run)` if the physics diverged.
+fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
+    follow_path(env, steps, gains, t0, hook, &|k| {
+        let f = k as f64 / steps as f64;
+        (std::array::from_fn(|i| start[i] + f * delta[i]), orientation)
+    })
+}
+
+/// The grip site follows the pose path `goal(k)` (position, orientation) for k = 1..=steps, one control
+/// step each; each step's joint target is one damped least-squares IK step from the current pose to the
+/// path's, tracked by the joint impedance `(kp, kd)` evaluated every substep with the given gripper
+/// command; `Some(steps run)` if the physics diverged.
+fn follow_path(env: &mut TaskEnv, steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize), goal: &dyn Fn(usize) -> ([f64; 3], [f64; 9])) -> Result<Option<usize>, SimError> {
     for t in 0..steps {
-        let f = (t + 1) as f64 / steps as f64;
-        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&orientation, &env.sim().grip_mat()));
-        let twist = [start[0] + f * delta[0] - p[0], start[1] + f * delta[1] - p[1], start[2] + f * delta[2] - p[2], rot[0], rot[1], rot[2]];
-        if !track_twist(env, &twist, (kp, kd, gripper))? {
+        let (goal_pos, goal_mat) = goal(t + 1);
+        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
+        let twist = [goal_pos[0] - p[0], goal_pos[1] - p[1], goal_pos[2] - p[2], rot[0], rot[1], rot[2]];
+        if !track_twist(env, &twist, gains)? {
             return Ok(Some(t0 + t + 1));
         }
         hook(env, t0 + t);
@@ -121,23 +130,16 @@ pub struct HandTurn {
     pub pivot: [f64; 3],
 }
 
-/// The hand turns at a constant rate over `steps` by `turn`; each step's joint target is one damped
-/// least-squares IK step to the interpolated hand pose, tracked by the joint impedance `(kp, kd)` with the
-/// given gripper command; `Some(steps run)` if the physics diverged.
+/// The hand turns at a constant rate over `steps` by `turn` (`follow_path`); `Some(steps run)` if the
+/// physics diverged.
 pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (hand_pos, hand_mat, centre) = (env.sim().grip_pos(), env.sim().grip_mat(), turn.pivot);
-    let arm = std::array::from_fn(|i| hand_pos[i] - centre[i]);
-    for t in 0..steps {
-        let rotation = math::axis_angle_mat(&turn.axis, turn.angle * (t + 1) as f64 / steps as f64);
-        let (goal_mat, lever) = (math::mat_mul(&rotation, &hand_mat), math::mat_vec(&rotation, &arm));
-        let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
-        let twist = [centre[0] + lever[0] - p[0], centre[1] + lever[1] - p[1], centre[2] + lever[2] - p[2], rot[0], rot[1], rot[2]];
-        if !track_twist(env, &twist, gains)? {
-            return Ok(Some(t0 + t + 1));
-        }
-        hook(env, t0 + t);
-    }
-    Ok(None)
+    let arm: [f64; 3] = std::array::from_fn(|i| hand_pos[i] - centre[i]);
+    follow_path(env, steps, gains, t0, hook, &|k| {
+        let rotation = math::axis_angle_mat(&turn.axis, turn.angle * k as f64 / steps as f64);
+        let lever = math::mat_vec(&rotation, &arm);
+        (std::array::from_fn(|i| centre[i] + lever[i]), math::mat_mul(&rotation, &hand_mat))
+    })
 }
 
 /// The held object's axis (world frame) that levelling brings vertical: the nut's own z axis; for cube A
