@@ -71,6 +71,7 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
     }
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(run_dir.join("reach/summary.json")).unwrap()).unwrap();
     assert!(summary["updates"].as_u64().unwrap() > 100, "{summary}");
+    assert_eq!(summary["seed"], 5, "the run's seed is kept with the stage");
     let (ok, stdout, stderr) = run(&["eval", "stack", "--policies", &run_dir.to_string_lossy(), "--trials", "2", "--episodes", "3", "--json"]);
     assert!(ok, "{stderr}");
     let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();

@@ -22,20 +22,17 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
     let lowered = |level_steps, centre_steps| PutSkill { lower_distance: 0.12, lower_steps: 80, level_steps, centre_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
+    let tilt_gated = |level_min_tilt, settle_steps| PutSkill { level_steps: 40, level_min_tilt, settle_steps, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("lower 12 cm in 80", lowered(0, 0)),
-        ("centre in 20, lower 12 cm in 80", lowered(0, 20)),
         ("level in 40, lower 12 cm in 80", lowered(40, 0)),
-        ("level in 40, centre in 20, lower 12 cm in 80", lowered(40, 20)),
-        ("as configured, centre in 20", PutSkill { centre_steps: 20, ..base.clone() }),
-        ("as configured, settling 10 steps first", PutSkill { settle_steps: 10, ..base.clone() }),
-        ("as configured, settling 20 steps first", PutSkill { settle_steps: 20, ..base.clone() }),
         ("as configured, settling 30 steps first", PutSkill { settle_steps: 30, ..base.clone() }),
-        ("as configured, settling 20 steps first, lowering 6 cm in 40", PutSkill { settle_steps: 20, lower_distance: 0.06, lower_steps: 40, ..base.clone() }),
-        ("as configured, lowering 4 cm in 30", PutSkill { lower_distance: 0.04, lower_steps: 30, ..base.clone() }),
-        ("as configured, opening 20 steps", PutSkill { open_steps: 20, ..base.clone() }),
-        ("as configured, no retreat", PutSkill { retreat_steps: 0, ..base.clone() }),
+        ("as configured, levelling tilts > 0.3 in 40", tilt_gated(0.3, base.settle_steps)),
+        ("as configured, levelling tilts > 0.45 in 40", tilt_gated(0.45, base.settle_steps)),
+        ("as configured, levelling tilts > 0.6 in 40", tilt_gated(0.6, base.settle_steps)),
+        ("as configured, levelling tilts > 0.7 in 40", tilt_gated(0.7, base.settle_steps)),
+        ("as configured, settling 30, levelling tilts > 0.45 in 40", tilt_gated(0.45, 30)),
+        ("as configured, settling 30, levelling tilts > 0.6 in 40", tilt_gated(0.6, 30)),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();

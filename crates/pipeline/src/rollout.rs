@@ -6,7 +6,7 @@ use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
-pub use crate::scripted::{run_grasp, run_orient, run_put, turn_hand, HandTurn};
+pub use crate::scripted::{run_grasp, run_orient, run_put, run_recentre, turn_hand, HandTurn};
 
 /// How one stage ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -120,6 +120,7 @@ pub fn run_stage(
     match (&stage.skill, policy) {
         (Skill::Grasp(g), _) => run_grasp(env, g, hook),
         (Skill::Orient(o), _) => run_orient(env, o, hook),
+        (Skill::Recentre(r), _) => run_recentre(env, r, hook),
         (Skill::Put(p), _) => run_put(env, p, hook),
         (_, Some(policy)) => run_learned(env, stage, policy, limits, hook),
         (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),

@@ -4,7 +4,7 @@ use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::{Objects, Pose, Quantities};
-use skillchain_tasks::skills::{fingers_across_turn, put_success, GraspSkill, OrientSkill, PutSkill};
+use skillchain_tasks::skills::{fingers_across_turn, put_success, reach_point, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
 use skillchain_tasks::TaskEnv;
 use std::f64::consts::PI;
 
@@ -108,18 +108,28 @@ fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64
 
 /// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
 /// object's centre by the rotation that brings its upright axis (`upright_axis`) vertical (`turn_hand`, with the
-/// lowering's impedance); `Some(steps run)` if the physics diverged. Does nothing for an object already level.
+/// lowering's impedance); `Some(steps run)` if the physics diverged. Does nothing for an object already level;
+/// holds the arm still (`hold_kp`/`hold_kd`) for those steps instead for one tilted less than `level_min_tilt`.
 fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let q = env.quantities();
     let Some((object, _)) = placed_object(&q) else { return Ok(None) };
     let up = upright_axis(&q.objects, &math::quat_to_mat(&object.quat));
     let axis = [up[1], -up[0], 0.0]; // up x world z
-    let norm = axis[0].hypot(axis[1]);
+    let (norm, tilt) = (axis[0].hypot(axis[1]), up[2].clamp(-1.0, 1.0).acos());
     if s.level_steps == 0 || norm < 1e-9 {
         return Ok(None);
     }
-    let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: up[2].clamp(-1.0, 1.0).acos(), pivot: object.pos };
+    if tilt < s.level_min_tilt {
+        return hold(env, 1.0, still_arm(env, s), s.level_steps, t0, hook);
+    }
+    let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: tilt, pivot: object.pos };
     turn_hand(env, &turn, s.level_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+}
+
+/// How a put holds the arm still: joint PD to its current pose (`hold_kp`/`hold_kd`), or zero torque when
+/// both are 0.
+fn still_arm(env: &TaskEnv, s: &PutSkill) -> ArmHold {
+    if s.hold_kp > 0.0 || s.hold_kd > 0.0 { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free }
 }
 
 /// A rigid turn of the hand: by `angle` (rad) about the unit `axis` through `pivot` (world frame).
@@ -202,8 +212,7 @@ fn grasp_point(q: &Quantities) -> [f64; 3] {
 pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     let total = s.settle_steps + s.level_steps + s.centre_steps + s.lower_steps + s.open_steps + s.retreat_steps;
     let unstable = |steps| Ok(StageOutcome { success: false, steps, unstable: true });
-    let held = s.hold_kp > 0.0 || s.hold_kd > 0.0;
-    let still = |env: &TaskEnv| if held { ArmHold::Pose(env.sim().arm_q(), s.hold_kp, s.hold_kd) } else { ArmHold::Free };
+    let still = |env: &TaskEnv| still_arm(env, s);
     if let Some(steps) = hold(env, 1.0, still(env), s.settle_steps, 0, hook)? {
         return unstable(steps);
     }
@@ -257,5 +266,18 @@ pub fn run_orient(env: &mut TaskEnv, s: &OrientSkill, hook: &mut dyn FnMut(&mut 
     }
     let turn = HandTurn { axis: [0.0, 0.0, 1.0], angle, pivot: env.sim().grip_pos() };
     let unstable = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
+    Ok(StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(s.steps), unstable: unstable.is_some() })
+}
+
+/// Scripted return over the target: the grip site follows the straight line to `target + offset`, gripper
+/// open, orientation kept (`follow_line`). Fails only if the physics diverged.
+///
+/// # Errors
+/// Simulation errors other than instability; a scene without the target is `MissingName`.
+pub fn run_recentre(env: &mut TaskEnv, s: &RecentreSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let goal = reach_point(s.target, &s.offset, &env.quantities()).ok_or_else(|| SimError::MissingName { kind: "recentre target", name: format!("{:?}", s.target) })?;
+    let p = env.sim().grip_pos();
+    let delta = [goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]];
+    let unstable = follow_line(env, delta, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
     Ok(StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(s.steps), unstable: unstable.is_some() })
 }

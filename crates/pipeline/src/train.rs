@@ -37,6 +37,10 @@ pub struct TrainRequest<'a> {
 pub struct StageSummary {
     pub task: String,
     pub stage: String,
+    /// The run's master seed (`train --seed`), so that a stage copied into another run keeps its provenance
+    /// (absent in summaries written before session 8).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
     pub episodes: u64,
     pub env_steps: u64,
     pub updates: u64,
@@ -197,6 +201,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let summary = StageSummary {
         task: req.task.name().into(),
         stage: stage.name.clone(),
+        seed: Some(req.seed),
         episodes: trainer.episodes(),
         env_steps: trainer.env_steps(),
         updates: trainer.updates(),

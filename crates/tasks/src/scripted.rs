@@ -1,7 +1,7 @@
 //! The scripted skills: grasp, finger orientation and put (their parameters, validation and the put's
 //! placed-state check). `skillchain-pipeline` runs them on the simulation.
 use crate::quantities::{Objects, Quantities};
-use crate::skills::ok;
+use crate::skills::{ok, ReachTarget};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -76,6 +76,12 @@ pub struct PutSkill {
     /// `lower_kp`/`lower_kd`).
     #[serde(default)]
     pub level_steps: usize,
+    /// Level only an object tilted more than this, rad; one tilted less is held still for the levelling's
+    /// steps instead (our extension; default 0 = level every tilted object). The round nut seats from most
+    /// tilted hand-overs when lowered as it is, and levelling those costs more seats than it saves, but
+    /// those tilted 0.6-0.8 rad jam on the peg's rim unless levelled (`examples/probe_assemble`).
+    #[serde(default)]
+    pub level_min_tilt: f64,
     /// After levelling and before lowering, move the hand horizontally over this many control steps by the
     /// held object's offset from where it is placed (cube B's axis, the peg's), so that the object rather
     /// than the grip site is centred over it (our extension; default 0 = no centring). The learned
@@ -128,6 +134,35 @@ pub struct OrientSkill {
     pub joint_margin: f64,
 }
 
+/// Scripted return over the target (our extension; no stage of the paper's chains): over `steps` control
+/// steps the grip site moves along the straight line to `target + offset`, gripper open, orientation kept.
+/// The learned nut align turns the hand with no term holding its position (Eq. 17), and hands the
+/// reach-handle a grip site 15-25 cm beside the handle in most episodes (`examples/probe_reach`); this
+/// stage puts it back where reach-above left it. Tracked by damped least-squares IK under the joint
+/// impedance `kp`/`kd`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecentreSkill {
+    /// The point the grip site returns to: this object point plus `offset` (m, world frame).
+    pub target: ReachTarget,
+    pub offset: [f64; 3],
+    /// Control steps the move takes (at a constant rate).
+    pub steps: usize,
+    /// Joint stiffness (N m/rad) and damping (N m s/rad) of the tracking impedance.
+    pub kp: f64,
+    pub kd: f64,
+}
+
+impl RecentreSkill {
+    /// # Errors
+    /// A message naming the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        ok(self.steps >= 1, "steps", "must be >= 1")?;
+        ok([self.kp, self.kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")?;
+        ok(self.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
+    }
+}
+
 impl GraspSkill {
     /// # Errors
     /// A message naming the offending field.
@@ -161,6 +196,7 @@ impl PutSkill {
         let lowers = s.lower_distance > 0.0;
         ok([s.lower_kp, s.lower_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "lower_kp/lower_kd", "must be finite and >= 0")?;
         ok(!lowers || (s.lower_steps >= 1 && s.lower_kp > 0.0), "lower_steps/lower_kp", "must be >= 1 and > 0 when lower_distance > 0")?;
+        ok(s.level_min_tilt.is_finite() && (0.0..PI).contains(&s.level_min_tilt), "level_min_tilt", "must be in [0, pi)")?;
         ok(s.level_steps + s.centre_steps == 0 || s.lower_kp > 0.0, "level_steps/centre_steps/lower_kp", "lower_kp must be > 0 when levelling or centring")?;
         ok([s.xy_tolerance, s.z_tolerance].iter().all(|x| x.is_finite() && *x > 0.0), "xy_tolerance/z_tolerance", "must be finite and > 0")
     }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use skillchain_sim::math::wrap_half_turn;
 use std::f64::consts::PI;
 
-pub use crate::scripted::{fingers_across_turn, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill};
+pub use crate::scripted::{fingers_across_turn, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RecentreSkill};
 
 /// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -146,21 +146,24 @@ pub enum Skill {
     Assemble(AssembleSkill),
     Grasp(GraspSkill),
     Orient(OrientSkill),
+    Recentre(RecentreSkill),
     Put(PutSkill),
 }
 
 impl Skill {
-    /// True for skills trained with SAC; grasp, orient and put are scripted.
+    /// True for skills trained with SAC; grasp, orient, recentre and put are scripted.
     pub fn is_learned(&self) -> bool {
-        !matches!(self, Skill::Grasp(_) | Skill::Orient(_) | Skill::Put(_))
+        !matches!(self, Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Put(_))
     }
 
     /// Whether the skill fits a scene, judged from one state of it: a learned skill needs the objects its
-    /// reward reads, the orientation needs the stack's two cubes; grasp and put fit every scene.
+    /// reward reads, the orientation needs the stack's two cubes, the recentring its target; grasp and put
+    /// fit every scene.
     pub fn applies_to(&self, q: &Quantities) -> bool {
         match self {
             Skill::Grasp(_) | Skill::Put(_) => true,
             Skill::Orient(_) => matches!(q.objects, Objects::Stack { .. }),
+            Skill::Recentre(r) => reach_point(r.target, &r.offset, q).is_some(),
             _ => evaluate(self, q).is_some(),
         }
     }
@@ -197,6 +200,7 @@ impl Skill {
             }
             Skill::Grasp(s) => s.validate(),
             Skill::Orient(s) => s.validate(),
+            Skill::Recentre(s) => s.validate(),
             Skill::Put(s) => s.validate(),
         }
     }
@@ -280,7 +284,7 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up);
             Some((r, below(&e2, &s.success_sq) && square && level && still))
         }
-        Skill::Grasp(_) | Skill::Orient(_) | Skill::Put(_) => None,
+        Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Put(_) => None,
     }
 }
 
