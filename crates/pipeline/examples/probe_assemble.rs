@@ -21,18 +21,21 @@ static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec:
 fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
     let Skill::Put(base) = put else { panic!("put stage") };
     let before = env.snapshot();
-    let lowered = |level_steps, centre_steps| PutSkill { lower_distance: 0.12, lower_steps: 80, level_steps, centre_steps, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, ..base.clone() };
-    let tilt_gated = |level_min_tilt, settle_steps| PutSkill { level_steps: 40, level_min_tilt, settle_steps, ..base.clone() };
+    let pivot = {
+        let q = env.quantities();
+        let Objects::Nut { nut, .. } = &q.objects else { panic!("nut task") };
+        let acos = |c: f64| c.clamp(-1.0, 1.0).acos();
+        acos(skillchain_tasks::skills::up_axis_cosine(&nut.quat)) - acos(skillchain_tasks::skills::tool_down_cosine(&q.ee.quat))
+    };
+    println!("  episode {e}: nut tilt less hand tilt {pivot:+.2} rad");
+    let level_if = |min: f64, centre_steps| PutSkill { level_steps: 40, level_min_pivot: Some(min), centre_steps, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("level in 40, lower 12 cm in 80", lowered(40, 0)),
-        ("as configured, settling 30 steps first", PutSkill { settle_steps: 30, ..base.clone() }),
-        ("as configured, levelling tilts > 0.3 in 40", tilt_gated(0.3, base.settle_steps)),
-        ("as configured, levelling tilts > 0.45 in 40", tilt_gated(0.45, base.settle_steps)),
-        ("as configured, levelling tilts > 0.6 in 40", tilt_gated(0.6, base.settle_steps)),
-        ("as configured, levelling tilts > 0.7 in 40", tilt_gated(0.7, base.settle_steps)),
-        ("as configured, settling 30, levelling tilts > 0.45 in 40", tilt_gated(0.45, 30)),
-        ("as configured, settling 30, levelling tilts > 0.6 in 40", tilt_gated(0.6, 30)),
+        ("levelling in 40 if pivoted > 0.1", level_if(0.1, base.centre_steps)),
+        ("levelling in 40 if pivoted > 0.05", level_if(0.05, base.centre_steps)),
+        ("levelling in 40 if pivoted > 0.15", level_if(0.15, base.centre_steps)),
+        ("levelling in 20 if pivoted > 0.1", PutSkill { level_steps: 20, ..level_if(0.1, base.centre_steps) }),
+        ("levelling in 40 if pivoted > 0.1, settling 20", PutSkill { settle_steps: 20, ..level_if(0.1, base.centre_steps) }),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();

@@ -4,7 +4,7 @@ use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::{Objects, Pose, Quantities};
-use skillchain_tasks::skills::{fingers_across_turn, put_success, reach_point, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
+use skillchain_tasks::skills::{fingers_across_turn, put_success, reach_point, tool_down_cosine, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
 use skillchain_tasks::TaskEnv;
 use std::f64::consts::PI;
 
@@ -109,7 +109,8 @@ fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64
 /// The put's levelling: over `level_steps` the hand turns, rigidly with the object it holds, about the
 /// object's centre by the rotation that brings its upright axis (`upright_axis`) vertical (`turn_hand`, with the
 /// lowering's impedance); `Some(steps run)` if the physics diverged. Does nothing for an object already level;
-/// holds the arm still (`hold_kp`/`hold_kd`) for those steps instead for one tilted less than `level_min_tilt`.
+/// with `level_min_pivot`, holds the arm still (`hold_kp`/`hold_kd`) for those steps instead unless the object
+/// is tilted more than that beyond the hand.
 fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let q = env.quantities();
     let Some((object, _)) = placed_object(&q) else { return Ok(None) };
@@ -119,7 +120,8 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
     if s.level_steps == 0 || norm < 1e-9 {
         return Ok(None);
     }
-    if tilt < s.level_min_tilt {
+    let hand_tilt = tool_down_cosine(&q.ee.quat).clamp(-1.0, 1.0).acos();
+    if s.level_min_pivot.is_some_and(|min| tilt - hand_tilt <= min) {
         return hold(env, 1.0, still_arm(env, s), s.level_steps, t0, hook);
     }
     let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: tilt, pivot: object.pos };

@@ -68,11 +68,11 @@ fn lowering_without_stiffness_is_refused_by_validation() {
 
 /// Levels cube A held 10 cm below the grip site, tilted `tilt` rad about world x (it falls away while the
 /// hand turns), and returns how far (m, rad) the hand ended from the pose turned by `expected` rad about x
-/// about the cube's centre, and how far it moved on its arc; cubes tilted less than `level_min_tilt` are
-/// held instead.
-fn level_tilted_cube(tilt: f64, expected: f64, level_min_tilt: f64) -> (f64, f64, f64) {
+/// about the cube's centre, and how far it moved on its arc; with `level_min_pivot`, cubes tilted no more
+/// than that beyond the hand (which points straight down) are held instead.
+fn level_tilted_cube(tilt: f64, expected: f64, level_min_pivot: Option<f64>) -> (f64, f64, f64) {
     let steps = 30;
-    let put = PutSkill { level_steps: steps, level_min_tilt, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, open_steps: 0, ..stack_put() };
+    let put = PutSkill { level_steps: steps, level_min_pivot, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, open_steps: 0, ..stack_put() };
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     env.reset(3);
     let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
@@ -95,7 +95,7 @@ fn level_tilted_cube(tilt: f64, expected: f64, level_min_tilt: f64) -> (f64, f64
 #[test]
 fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
     // The cube's z axis is (0, -sin, cos): levelling turns by -0.3 rad about x, about the cube's centre.
-    let (miss, angle_miss, arc) = level_tilted_cube(0.3, -0.3, 0.0);
+    let (miss, angle_miss, arc) = level_tilted_cube(0.3, -0.3, None);
     // Measured: the hand moved 29 mm on its arc and ended 0.7 mm and 4.4 mrad from its goal.
     assert!(arc > 0.02, "the hand moved on its arc: {arc} m");
     assert!(miss < 0.005, "grip site {miss} m from its goal");
@@ -106,20 +106,21 @@ fn levelling_turns_the_hand_about_the_object_centre_by_the_object_tilt() {
 fn levelling_a_cube_brings_its_most_upright_face_normal_vertical() {
     // Turned a quarter turn and 0.2 rad about x, the cube's y axis is 0.2 rad from vertical: levelling turns
     // back 0.2 rad, not the 1.77 rad that would bring its z axis up.
-    let (miss, angle_miss, _) = level_tilted_cube(std::f64::consts::FRAC_PI_2 + 0.2, -0.2, 0.0);
+    let (miss, angle_miss, _) = level_tilted_cube(std::f64::consts::FRAC_PI_2 + 0.2, -0.2, None);
     assert!(miss < 0.005, "grip site {miss} m from its goal");
     assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
 }
 
 #[test]
-fn levelling_turns_only_objects_tilted_more_than_its_threshold() {
-    // Tilted 0.3 rad: a 0.25 rad threshold levels it, a 0.35 rad one holds the hand where it is.
-    let (miss, angle_miss, _) = level_tilted_cube(0.3, -0.3, 0.25);
+fn levelling_turns_only_objects_pivoted_in_the_grasp_beyond_its_threshold() {
+    // Tilted 0.3 rad under a hand pointing down: a 0.25 rad threshold levels it, a 0.35 rad one holds the
+    // hand where it is.
+    let (miss, angle_miss, _) = level_tilted_cube(0.3, -0.3, Some(0.25));
     assert!(miss < 0.005 && angle_miss < 0.03, "levelled: {miss} m, {angle_miss} rad from the turned pose");
-    let (miss, angle_miss, arc) = level_tilted_cube(0.3, 0.0, 0.35);
+    let (miss, angle_miss, arc) = level_tilted_cube(0.3, 0.0, Some(0.35));
     assert!(miss < 0.005 && angle_miss < 0.01 && arc < 0.005, "held: {miss} m, {angle_miss} rad from the start pose, moved {arc} m");
-    let put = PutSkill { level_steps: 20, level_min_tilt: -0.1, lower_kp: 500.0, ..stack_put() };
-    assert!(Skill::Put(put).validate().unwrap_err().contains("level_min_tilt"));
+    let put = PutSkill { level_steps: 20, level_min_pivot: Some(f64::NAN), lower_kp: 500.0, ..stack_put() };
+    assert!(Skill::Put(put).validate().unwrap_err().contains("level_min_pivot"));
 }
 
 #[test]

@@ -74,7 +74,7 @@ fn grasp() -> Skill {
 }
 
 fn put(check: PutCheck, xy_tolerance: f64, z_tolerance: f64) -> Skill {
-    Skill::Put(PutSkill { check, settle_steps: 0, hold_kp: 0.0, hold_kd: 0.0, lower_distance: 0.0, level_steps: 0, level_min_tilt: 0.0, centre_steps: 0, lower_steps: 0, lower_kp: 0.0, lower_kd: 0.0, open_steps: 10, retreat_joint: 4, retreat_action: -0.5, retreat_steps: 10, xy_tolerance, z_tolerance })
+    Skill::Put(PutSkill { check, settle_steps: 0, hold_kp: 0.0, hold_kd: 0.0, lower_distance: 0.0, level_steps: 0, level_min_pivot: None, centre_steps: 0, lower_steps: 0, lower_kp: 0.0, lower_kd: 0.0, open_steps: 10, retreat_joint: 4, retreat_action: -0.5, retreat_steps: 10, xy_tolerance, z_tolerance })
 }
 
 /// The default chain of `task`, with the paper's weights, targets and thresholds.

@@ -76,12 +76,15 @@ pub struct PutSkill {
     /// `lower_kp`/`lower_kd`).
     #[serde(default)]
     pub level_steps: usize,
-    /// Level only an object tilted more than this, rad; one tilted less is held still for the levelling's
-    /// steps instead (our extension; default 0 = level every tilted object). The round nut seats from most
-    /// tilted hand-overs when lowered as it is, and levelling those costs more seats than it saves, but
-    /// those tilted 0.6-0.8 rad jam on the peg's rim unless levelled (`examples/probe_assemble`).
-    #[serde(default)]
-    pub level_min_tilt: f64,
+    /// Level only an object that has pivoted in the grasp: one tilted more than `level_min_pivot` rad beyond
+    /// the hand's own tilt (our extension; absent = level every tilted object). Others are held still for
+    /// the levelling's steps instead. The round-nut assembly hands over with hand and nut both tilted
+    /// 0.4-0.9 rad; a nut tilted as the hand is seats when lowered as it is, and levelling it fails where
+    /// the turn stretches the arm (134 of 171 seated, against 139 without levelling), while a nut pivoted
+    /// 0.1 rad or more beyond the hand jams on the peg's rim unless levelled (`examples/probe_assemble`: 24
+    /// of 31 such failed; levelling only those, 162 of 171).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_min_pivot: Option<f64>,
     /// After levelling and before lowering, move the hand horizontally over this many control steps by the
     /// held object's offset from where it is placed (cube B's axis, the peg's), so that the object rather
     /// than the grip site is centred over it (our extension; default 0 = no centring). The learned
@@ -196,7 +199,7 @@ impl PutSkill {
         let lowers = s.lower_distance > 0.0;
         ok([s.lower_kp, s.lower_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "lower_kp/lower_kd", "must be finite and >= 0")?;
         ok(!lowers || (s.lower_steps >= 1 && s.lower_kp > 0.0), "lower_steps/lower_kp", "must be >= 1 and > 0 when lower_distance > 0")?;
-        ok(s.level_min_tilt.is_finite() && (0.0..PI).contains(&s.level_min_tilt), "level_min_tilt", "must be in [0, pi)")?;
+        ok(s.level_min_pivot.is_none_or(|p| p.is_finite() && p.abs() < PI), "level_min_pivot", "must be in (-pi, pi)")?;
         ok(s.level_steps + s.centre_steps == 0 || s.lower_kp > 0.0, "level_steps/centre_steps/lower_kp", "lower_kp must be > 0 when levelling or centring")?;
         ok([s.xy_tolerance, s.z_tolerance].iter().all(|x| x.is_finite() && *x > 0.0), "xy_tolerance/z_tolerance", "must be finite and > 0")
     }
