@@ -69,7 +69,7 @@ fn lowering_without_stiffness_is_refused_by_validation() {
 /// Levels cube A held 10 cm below the grip site, tilted `tilt` rad about world x (it falls away while the
 /// hand turns), and returns how far (m, rad) the hand ended from the pose turned by `expected` rad about x
 /// about the cube's centre, and how far it moved on its arc; with `level_min_pivot`, cubes tilted no more
-/// than that beyond the hand (which points straight down) are held instead.
+/// than that beyond the hand are held instead.
 fn level_tilted_cube(tilt: f64, expected: f64, level_min_pivot: Option<f64>) -> (f64, f64, f64) {
     let steps = 30;
     let put = PutSkill { level_steps: steps, level_min_pivot, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, open_steps: 0, ..stack_put() };
@@ -113,11 +113,11 @@ fn levelling_a_cube_brings_its_most_upright_face_normal_vertical() {
 
 #[test]
 fn levelling_turns_only_objects_pivoted_in_the_grasp_beyond_its_threshold() {
-    // Tilted 0.3 rad under a hand pointing down: a 0.25 rad threshold levels it, a 0.35 rad one holds the
-    // hand where it is.
-    let (miss, angle_miss, _) = level_tilted_cube(0.3, -0.3, Some(0.25));
+    // Tilted 0.3 rad under the reset's hand, itself tilted 0.166 rad from straight down (measured): the cube
+    // is 0.134 rad beyond the hand, so a 0.1 rad threshold levels it and a 0.17 rad one holds the hand.
+    let (miss, angle_miss, _) = level_tilted_cube(0.3, -0.3, Some(0.1));
     assert!(miss < 0.005 && angle_miss < 0.03, "levelled: {miss} m, {angle_miss} rad from the turned pose");
-    let (miss, angle_miss, arc) = level_tilted_cube(0.3, 0.0, Some(0.35));
+    let (miss, angle_miss, arc) = level_tilted_cube(0.3, 0.0, Some(0.17));
     assert!(miss < 0.005 && angle_miss < 0.01 && arc < 0.005, "held: {miss} m, {angle_miss} rad from the start pose, moved {arc} m");
     let put = PutSkill { level_steps: 20, level_min_pivot: Some(f64::NAN), lower_kp: 500.0, ..stack_put() };
     assert!(Skill::Put(put).validate().unwrap_err().contains("level_min_pivot"));

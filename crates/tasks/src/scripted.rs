@@ -81,8 +81,9 @@ pub struct PutSkill {
     /// the levelling's steps instead. The round-nut assembly hands over with hand and nut both tilted
     /// 0.4-0.9 rad; a nut tilted as the hand is seats when lowered as it is, and levelling it fails where
     /// the turn stretches the arm (134 of 171 seated, against 139 without levelling), while a nut pivoted
-    /// 0.1 rad or more beyond the hand jams on the peg's rim unless levelled (`examples/probe_assemble`: 24
-    /// of 31 such failed; levelling only those, 162 of 171).
+    /// beyond the hand jams on the peg's rim unless levelled (`examples/probe_assemble`: 24 of the 31
+    /// pivoted 0.125 rad or more failed, 8 of the other 140; levelling those pivoted over 0.1 rad, 168 of
+    /// 171 seated).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub level_min_pivot: Option<f64>,
     /// After levelling and before lowering, move the hand horizontally over this many control steps by the
@@ -139,9 +140,9 @@ pub struct OrientSkill {
 
 /// Scripted return over the target (our extension; no stage of the paper's chains): over `steps` control
 /// steps the grip site moves along the straight line to `target + offset`, gripper open, orientation kept.
-/// The learned nut align turns the hand with no term holding its position (Eq. 17), and hands the
-/// reach-handle a grip site 15-25 cm beside the handle in most episodes (`examples/probe_reach`); this
-/// stage puts it back where reach-above left it. Tracked by damped least-squares IK under the joint
+/// The learned nut align turns the hand with no term holding its position (Eq. 10), and handed the
+/// reach-handle a grip site more than 15 cm from the point 10 cm over the handle in 201 of 287 episodes
+/// (`examples/probe_reach`); this stage puts it back where reach-above left it. Tracked by damped least-squares IK under the joint
 /// impedance `kp`/`kd`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
