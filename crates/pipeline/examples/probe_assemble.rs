@@ -31,11 +31,12 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
     let level_if = |min: f64, centre_steps| PutSkill { level_steps: 40, level_min_pivot: Some(min), centre_steps, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("levelling in 40 if pivoted > 0.1", level_if(0.1, base.centre_steps)),
-        ("levelling in 40 if pivoted > 0.05", level_if(0.05, base.centre_steps)),
-        ("levelling in 40 if pivoted > 0.15", level_if(0.15, base.centre_steps)),
-        ("levelling in 20 if pivoted > 0.1", PutSkill { level_steps: 20, ..level_if(0.1, base.centre_steps) }),
-        ("levelling in 40 if pivoted > 0.1, settling 20", PutSkill { settle_steps: 20, ..level_if(0.1, base.centre_steps) }),
+        ("as configured, levelling pivoted > 0.15", level_if(0.15, base.centre_steps)),
+        ("as configured, levelling pivoted > 0.07", level_if(0.07, base.centre_steps)),
+        ("as configured, levelling in 60", PutSkill { level_steps: 60, ..base.clone() }),
+        ("as configured, settling 10", PutSkill { settle_steps: 10, ..base.clone() }),
+        ("as configured, lowering in 120 steps", PutSkill { lower_steps: 120, ..base.clone() }),
+        ("as configured, centring in 30 steps", PutSkill { centre_steps: 30, ..base.clone() }),
     ];
     for (label, p) in variants {
         env.restore(&before).unwrap();

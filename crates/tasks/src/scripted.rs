@@ -1,5 +1,5 @@
-//! The scripted skills: grasp, finger orientation and put (their parameters, validation and the put's
-//! placed-state check). `skillchain-pipeline` runs them on the simulation.
+//! The scripted skills: grasp, finger orientation, recentring and put (their parameters, validation and
+//! the put's placed-state check). `skillchain-pipeline` runs them on the simulation.
 use crate::quantities::{Objects, Quantities};
 use crate::skills::{ok, ReachTarget};
 use serde::{Deserialize, Serialize};
@@ -142,8 +142,8 @@ pub struct OrientSkill {
 /// steps the grip site moves along the straight line to `target + offset`, gripper open, orientation kept.
 /// The learned nut align turns the hand with no term holding its position (Eq. 10), and handed the
 /// reach-handle a grip site more than 15 cm from the point 10 cm over the handle in 201 of 287 episodes
-/// (`examples/probe_reach`); this stage puts it back where reach-above left it. Tracked by damped least-squares IK under the joint
-/// impedance `kp`/`kd`.
+/// (`examples/probe_reach`); this stage puts it back where reach-above left it. Tracked by damped
+/// least-squares IK under the joint impedance `kp`/`kd`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecentreSkill {
