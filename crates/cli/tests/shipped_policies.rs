@@ -7,7 +7,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
 /// "orient", "recentre" and "put" the scripted stages (no policy file). Floors sit below what the 10 smoke episodes (seed 77) score
 /// and above what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 98.35 %, nut-round 86.65 %, nut-square 48.6 %). The door grasp and
+/// evaluations: door chain 100 %, stack 98.35 %, nut-round 90.30 %, nut-square 48.6 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (smoke: 5 of 6 puts seated against 6 of 6).
 const FLOORS: &[(&str, &str, f64)] = &[
@@ -26,8 +26,8 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "recentre", 1.0),
     ("nut-round", "reach-handle", 0.9),
     ("nut-round", "assemble", 0.8),
-    ("nut-round", "put", 0.8),
-    ("nut-round", "chain", 0.7),
+    ("nut-round", "put", 0.9),
+    ("nut-round", "chain", 0.8),
     ("nut-square", "reach-above", 0.7),
     ("nut-square", "reach-handle", 0.7),
     ("nut-square", "put", 0.9),
