@@ -5,8 +5,9 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
-/// "orient", "recentre" and "put" the scripted stages (no policy file). Floors sit below what the 10 smoke episodes (seed 77) score
-/// and above what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
+/// "orient", "recentre" and "put" the scripted stages (no policy file). Floors sit below what the 10 smoke
+/// episodes (seed 77, one evaluation per task) score and above what they scored before the scripted
+/// corrections they guard (RESULTS.md has the full 4 x 500
 /// evaluations: door chain 100 %, stack 98.35 %, nut-round 90.30 %, nut-square 48.6 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (smoke: 5 of 6 puts seated against 6 of 6).
@@ -34,19 +35,28 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-square", "chain", 0.4),
 ];
 
+/// The smoke evaluation's JSON report for one task's shipped policies.
+fn smoke_report(dir: &std::path::Path, task: &str) -> serde_json::Value {
+    let out = Command::new(BIN)
+        .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn shipped_policies_load_and_score_above_a_floor() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
+    let mut reports: Vec<(&str, serde_json::Value)> = Vec::new();
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
         let learned = !["chain", "grasp", "orient", "recentre", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
-        let out = Command::new(BIN)
-            .args(["eval", task, "--policies", &dir.to_string_lossy(), "--trials", "1", "--episodes", "10", "--seed", "77", "--json"])
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        if !reports.iter().any(|(t, _)| *t == task) {
+            reports.push((task, smoke_report(&dir, task)));
+        }
+        let report = &reports.iter().find(|(t, _)| *t == task).unwrap().1;
         let stages = report["stages"].as_array().unwrap();
         let rate = if stage == "chain" {
             report["chain"]["mean"].as_f64().unwrap()

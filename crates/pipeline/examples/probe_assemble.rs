@@ -24,15 +24,14 @@ fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
     let pivot = {
         let q = env.quantities();
         let Objects::Nut { nut, .. } = &q.objects else { panic!("nut task") };
-        let acos = |c: f64| c.clamp(-1.0, 1.0).acos();
-        acos(skillchain_tasks::skills::up_axis_cosine(&nut.quat)) - acos(skillchain_tasks::skills::tool_down_cosine(&q.ee.quat))
+        skillchain_tasks::skills::pivot_in_grasp(skillchain_tasks::skills::up_axis_cosine(&nut.quat), &q.ee.quat)
     };
     println!("  episode {e}: nut tilt less hand tilt {pivot:+.2} rad");
-    let level_if = |min: f64, centre_steps| PutSkill { level_steps: 40, level_min_pivot: Some(min), centre_steps, ..base.clone() };
+    let level_if = |min: f64| PutSkill { level_steps: 40, level_min_pivot: Some(min), ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
-        ("as configured, levelling pivoted > 0.15", level_if(0.15, base.centre_steps)),
-        ("as configured, levelling pivoted > 0.07", level_if(0.07, base.centre_steps)),
+        ("as configured, levelling pivoted > 0.15", level_if(0.15)),
+        ("as configured, levelling pivoted > 0.07", level_if(0.07)),
         ("as configured, levelling in 60", PutSkill { level_steps: 60, ..base.clone() }),
         ("as configured, settling 10", PutSkill { settle_steps: 10, ..base.clone() }),
         ("as configured, lowering in 120 steps", PutSkill { lower_steps: 120, ..base.clone() }),

@@ -4,7 +4,7 @@ use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::{Objects, Pose, Quantities};
-use skillchain_tasks::skills::{fingers_across_turn, put_success, reach_point, tool_down_cosine, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
+use skillchain_tasks::skills::{fingers_across_turn, put_success, pivot_in_grasp, reach_point, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
 use skillchain_tasks::TaskEnv;
 use std::f64::consts::PI;
 
@@ -120,8 +120,7 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
     if s.level_steps == 0 || norm < 1e-9 {
         return Ok(None);
     }
-    let hand_tilt = tool_down_cosine(&q.ee.quat).clamp(-1.0, 1.0).acos();
-    if s.level_min_pivot.is_some_and(|min| tilt - hand_tilt <= min) {
+    if s.level_min_pivot.is_some_and(|min| pivot_in_grasp(up[2], &q.ee.quat) <= min) {
         return hold(env, 1.0, still_arm(env, s), s.level_steps, t0, hook);
     }
     let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: tilt, pivot: object.pos };
@@ -268,7 +267,7 @@ pub fn run_orient(env: &mut TaskEnv, s: &OrientSkill, hook: &mut dyn FnMut(&mut 
     }
     let turn = HandTurn { axis: [0.0, 0.0, 1.0], angle, pivot: env.sim().grip_pos() };
     let unstable = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
-    Ok(StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(s.steps), unstable: unstable.is_some() })
+    Ok(motion_outcome(unstable, s.steps))
 }
 
 /// Scripted return over the target: the grip site follows the straight line to `target + offset`, gripper
@@ -281,5 +280,11 @@ pub fn run_recentre(env: &mut TaskEnv, s: &RecentreSkill, hook: &mut dyn FnMut(&
     let p = env.sim().grip_pos();
     let delta = [goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]];
     let unstable = follow_line(env, delta, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
-    Ok(StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(s.steps), unstable: unstable.is_some() })
+    Ok(motion_outcome(unstable, s.steps))
+}
+
+/// How a scripted motion of `steps` control steps ended: successful unless the physics diverged after
+/// `unstable` steps.
+fn motion_outcome(unstable: Option<usize>, steps: usize) -> StageOutcome {
+    StageOutcome { success: unstable.is_none(), steps: unstable.unwrap_or(steps), unstable: unstable.is_some() }
 }

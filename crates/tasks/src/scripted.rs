@@ -216,6 +216,14 @@ pub fn fingers_across_turn(q: &Quantities, finger_axis: [f64; 2]) -> Option<f64>
     Some(if turn > PI / 2.0 { turn - PI } else { turn })
 }
 
+/// How far (rad) a held object is tilted beyond the hand: the tilt from vertical of the object's upright
+/// axis, whose world z component is `object_up_z`, less that of the grip site's approach axis from straight
+/// down (`hand_quat`, w x y z). What the put's `level_min_pivot` compares.
+pub fn pivot_in_grasp(object_up_z: f64, hand_quat: &[f64; 4]) -> f64 {
+    let tilt = |cosine: f64| cosine.clamp(-1.0, 1.0).acos();
+    tilt(object_up_z) - tilt(crate::skills::tool_down_cosine(hand_quat))
+}
+
 /// The placed-state check of a put (after release and retreat).
 pub fn put_success(s: &PutSkill, q: &Quantities, table_z: f64, half_sizes: (f64, f64)) -> bool {
     match (&q.objects, s.check) {

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use skillchain_sim::math::wrap_half_turn;
 use std::f64::consts::PI;
 
-pub use crate::scripted::{fingers_across_turn, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RecentreSkill};
+pub use crate::scripted::{fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RecentreSkill};
 
 /// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
