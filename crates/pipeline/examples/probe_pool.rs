@@ -36,7 +36,7 @@ fn main() {
         }
         env.reset(9000 + e);
         let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();
-        if out.len() == k && out.iter().all(|o| o.success) {
+        if skillchain_pipeline::rollout::chain_passed(stages, &out, k) {
             handed += 1;
             let off = off_table_while_held(&mut env, slack, e);
             lost += off as usize;

@@ -4,7 +4,7 @@
 //! MP4 goes through `ffmpeg` if installed.
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
-use crate::rollout::{run_chain, StageLimits};
+use crate::rollout::{chain_passed, run_chain, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
 use skillchain_sim::render::{OffscreenRenderer, RenderError};
 use skillchain_sim::SimError;
@@ -203,7 +203,7 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
                 Err(err) => failure = Some(err),
             }
         })?;
-        chain_success.push(outcomes.len() == stages.len() && outcomes.iter().all(|o| o.success));
+        chain_success.push(chain_passed(stages, &outcomes, stages.len()));
     }
     let write_err = |message: String| AnimationError::Write { path: out.display().to_string(), message };
     if let Some(message) = failure {

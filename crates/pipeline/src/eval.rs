@@ -6,7 +6,7 @@
 //! reached it (so its start states are exactly those produced by successful earlier stages, as in the
 //! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
 use crate::config::RunConfig;
-use crate::rollout::{run_chain, StageLimits};
+use crate::rollout::{chain_passed, passed, run_chain, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
@@ -46,6 +46,8 @@ pub struct StageRates {
     pub mean: f64,
     /// Episodes per trial that reached this stage (its sample size).
     pub attempts: Vec<u64>,
+    /// Episodes per trial in which this stage failed and the chain went on (`continue_on_failure`).
+    pub continued: Vec<u64>,
 }
 
 /// The full report (`eval --json` prints it).
@@ -94,6 +96,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut attempts = vec![vec![0u64; req.trials]; stages.len()];
     let mut successes = vec![vec![0u64; req.trials]; stages.len()];
+    let mut continued = vec![vec![0u64; req.trials]; stages.len()];
     let mut chain = vec![0u64; req.trials];
     let mut unstable = 0;
     for trial in 0..req.trials {
@@ -103,9 +106,10 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
             for (k, o) in outcomes.iter().enumerate() {
                 attempts[k][trial] += 1;
                 successes[k][trial] += u64::from(o.success);
+                continued[k][trial] += u64::from(!o.success && passed(&stages[k], o));
                 unstable += u64::from(o.unstable);
             }
-            chain[trial] += u64::from(n == stages.len() && outcomes.len() == n && outcomes.iter().all(|o| o.success));
+            chain[trial] += u64::from(n == stages.len() && chain_passed(stages, &outcomes, n));
             progress(trial * req.episodes + e + 1);
         }
     }
@@ -115,7 +119,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         .enumerate()
         .map(|(k, s)| {
             let trials: Vec<f64> = (0..req.trials).map(|t| rate(successes[k][t], attempts[k][t])).collect();
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts: attempts[k].clone() }
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts: attempts[k].clone(), continued: continued[k].clone() }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
@@ -164,6 +168,10 @@ impl EvalReport {
             }
         }
         out.push_str(&row("full chain", "", &self.chain.trials, self.chain.mean));
+        for s in self.stages.iter().filter(|s| s.continued.iter().any(|&c| c > 0)) {
+            let per_trial: Vec<String> = s.continued.iter().map(u64::to_string).collect();
+            out.push_str(&format!("{}: failures the chain went on past (continue_on_failure), per trial: {}\n", s.name, per_trial.join(" / ")));
+        }
         out
     }
 }

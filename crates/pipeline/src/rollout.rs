@@ -6,7 +6,7 @@ use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
-pub use crate::scripted::{run_grasp, run_orient, run_put, run_recentre, turn_hand, HandTurn};
+pub use crate::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn};
 
 /// How one stage ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,14 +121,26 @@ pub fn run_stage(
         (Skill::Grasp(g), _) => run_grasp(env, g, hook),
         (Skill::Orient(o), _) => run_orient(env, o, hook),
         (Skill::Recentre(r), _) => run_recentre(env, r, hook),
+        (Skill::Realign(r), _) => run_realign(env, r, hook),
         (Skill::Put(p), _) => run_put(env, p, hook),
         (_, Some(policy)) => run_learned(env, stage, policy, limits, hook),
         (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
     }
 }
 
-/// Runs `stages[..end]` in order from the env's current state, stopping at the first failure. Returns the
-/// outcome of every stage that ran.
+/// Whether the chain goes on after `stage` ended with `outcome`: it succeeded, or it may fail
+/// (`continue_on_failure`) without the physics having diverged.
+pub fn passed(stage: &StageConfig, outcome: &StageOutcome) -> bool {
+    outcome.success || (stage.continue_on_failure && !outcome.unstable)
+}
+
+/// Whether `outcomes` (from [`run_chain`] over `stages[..end]`) ran all `end` stages and every one passed.
+pub fn chain_passed(stages: &[StageConfig], outcomes: &[StageOutcome], end: usize) -> bool {
+    outcomes.len() == end && stages.iter().zip(outcomes).all(|(s, o)| passed(s, o))
+}
+
+/// Runs `stages[..end]` in order from the env's current state, stopping at the first stage that did not
+/// pass ([`passed`]). Returns the outcome of every stage that ran.
 ///
 /// # Errors
 /// Simulation errors.
@@ -144,7 +156,7 @@ pub fn run_chain(
     for (k, stage) in stages[..end].iter().enumerate() {
         let out = run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
         outcomes.push(out);
-        if !out.success {
+        if !passed(stage, &out) {
             break;
         }
     }

@@ -1,10 +1,10 @@
-//! The scripted stages run on the simulation: grasp, finger orientation, recentring and put, and the IK +
+//! The scripted stages run on the simulation: grasp, finger orientation, recentring, realign and put, and the IK +
 //! joint impedance motions they are made of (straight lines, rigid turns of the hand).
 use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::{Objects, Pose, Quantities};
-use skillchain_tasks::skills::{fingers_across_turn, put_success, pivot_in_grasp, reach_point, GraspSkill, OrientSkill, PutSkill, RecentreSkill};
+use skillchain_tasks::skills::{align_errors_sq, fingers_across_turn, put_success, pivot_in_grasp, reach_point, GraspSkill, OrientSkill, PutSkill, RealignSkill, RecentreSkill};
 use skillchain_tasks::TaskEnv;
 use std::f64::consts::PI;
 
@@ -252,22 +252,69 @@ pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEn
 pub fn run_orient(env: &mut TaskEnv, s: &OrientSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
     let r = env.sim().grip_mat();
     // The fingers close along the grip site's y axis.
-    let Some(mut angle) = fingers_across_turn(&env.quantities(), [r[1], r[4]]) else {
+    let Some(angle) = fingers_across_turn(&env.quantities(), [r[1], r[4]]) else {
         return Ok(StageOutcome { success: true, steps: 0, unstable: false });
     };
-    // The wrist's share of a turn about the vertical: its axis's z component (about -1 pointing down).
-    let wrist_z = env.sim().grip_jacobian()[5][WRIST];
-    let (q7, range) = (env.sim().arm_q()[WRIST], env.sim().handles().arm_range[WRIST]);
-    let inside = |turn: f64| {
-        let after = q7 + turn / wrist_z;
-        after > range[0] + s.joint_margin && after < range[1] - s.joint_margin
-    };
-    if !inside(angle) && wrist_z.abs() > f64::EPSILON {
-        angle -= PI.copysign(angle);
-    }
+    let angle = wrist_safe_turn(env, angle, s.joint_margin);
     let turn = HandTurn { axis: [0.0, 0.0, 1.0], angle, pivot: env.sim().grip_pos() };
     let unstable = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
     Ok(motion_outcome(unstable, s.steps))
+}
+
+/// Of a turn of the hand about the vertical by `angle` and the one half a turn the other way (a two-finger
+/// gripper is symmetric), `angle` unless it would bring the wrist within `margin` of its limit.
+fn wrist_safe_turn(env: &TaskEnv, angle: f64, margin: f64) -> f64 {
+    // The wrist's share of a turn about the vertical: its axis's z component (about -1 pointing down).
+    let wrist_z = env.sim().grip_jacobian()[5][WRIST];
+    let (q7, range) = (env.sim().arm_q()[WRIST], env.sim().handles().arm_range[WRIST]);
+    let after = q7 + angle / wrist_z;
+    let inside = after > range[0] + margin && after < range[1] - margin;
+    if inside || wrist_z.abs() <= f64::EPSILON { angle } else { angle - PI.copysign(angle) }
+}
+
+/// Scripted realign: unless the align criterion already holds, the hand turns rigidly about the grip site
+/// to point straight down with its pitch on the nut's and its yaw on the nut's modulo a half turn
+/// (`wrist_safe_turn`). Succeeds when the criterion holds at the end.
+///
+/// # Errors
+/// Simulation errors other than instability; a scene without the nut is `MissingName`.
+pub fn run_realign(env: &mut TaskEnv, s: &RealignSkill, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<StageOutcome, SimError> {
+    let missing = || SimError::MissingName { kind: "realign target", name: "nut".into() };
+    let aligned = |env: &TaskEnv| align_errors_sq(&env.quantities()).map(|[p, y]| p < s.success_pitch_sq && y < s.success_yaw_sq).ok_or_else(missing);
+    if aligned(env)? {
+        return Ok(StageOutcome { success: true, steps: 0, unstable: false });
+    }
+    if let Some(steps) = move_joints(env, env.home_qpos(), s.home_steps, (s.kp, s.kd, -1.0), hook)? {
+        return Ok(StageOutcome { success: false, steps, unstable: true });
+    }
+    let q = env.quantities();
+    let Objects::Nut { nut_rpy, .. } = &q.objects else { return Err(missing()) };
+    let yaw = q.ee.rpy[2] + wrist_safe_turn(env, math::wrap_half_turn(nut_rpy[2] - q.ee.rpy[2]), s.joint_margin);
+    // The tool frame (the grip site's with y and z flipped, `quantities::end_effector`) at roll 0.
+    let tool = math::mat_mul(&math::axis_angle_mat(&[0.0, 0.0, 1.0], yaw), &math::axis_angle_mat(&[0.0, 1.0, 0.0], nut_rpy[1]));
+    let goal: [f64; 9] = std::array::from_fn(|k| if k % 3 == 0 { tool[k] } else { -tool[k] });
+    let (axis, angle) = math::mat_to_axis_angle(&math::mat_mul(&goal, &math::transpose(&env.sim().grip_mat())));
+    let turn = HandTurn { axis, angle, pivot: env.sim().grip_pos() };
+    if let Some(steps) = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), s.home_steps, hook)? {
+        return Ok(StageOutcome { success: false, steps, unstable: true });
+    }
+    Ok(StageOutcome { success: aligned(env)?, steps: s.home_steps + s.steps, unstable: false })
+}
+
+/// The arm moves in joint space from where it is to `target` at a constant rate over `steps`, tracked by
+/// the joint impedance `(kp, kd)` with the given gripper command; `Some(steps run)` if the physics diverged.
+fn move_joints(env: &mut TaskEnv, target: [f64; GRIPPER], steps: usize, (kp, kd, gripper): (f64, f64, f64), hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+    let start = env.sim().arm_q();
+    for t in 0..steps {
+        let f = (t + 1) as f64 / steps as f64;
+        let goal = std::array::from_fn(|i| start[i] + f * (target[i] - start[i]));
+        match env.step_impedance(JointImpedance { target: goal, kp, kd }, gripper) {
+            Ok(()) => hook(env, t),
+            Err(SimError::Unstable { .. }) => return Ok(Some(t + 1)),
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(None)
 }
 
 /// Scripted return over the target: the grip site follows the straight line to `target + offset`, gripper

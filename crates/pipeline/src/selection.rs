@@ -3,7 +3,7 @@
 //! states and the best-scoring actor is kept, as Stable-Baselines3's `EvalCallback` keeps `best_model`:
 //! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
 use crate::config::SelectScope;
-use crate::rollout::{run_learned, run_stage, ChainPolicies, StageLimits};
+use crate::rollout::{passed, run_learned, run_stage, ChainPolicies, StageLimits};
 use crate::store::{load_policies, write_atomic, POLICY_FILE};
 use crate::train::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
@@ -79,7 +79,7 @@ impl Selection {
     }
 
     /// Success rate of `policy` from every held-out state, acting with its mean (and, when configured, with
-    /// the scripted stages after it succeeding too).
+    /// the stages after it passing too, `rollout::passed`).
     ///
     /// # Errors
     /// Simulation failures other than instability (an unstable episode counts as a failure).
@@ -92,7 +92,8 @@ impl Selection {
                 if !success {
                     break;
                 }
-                success = run_stage(&mut self.env, follower, policy.as_mut(), self.limits, &mut |_, _| {})?.success;
+                let outcome = run_stage(&mut self.env, follower, policy.as_mut(), self.limits, &mut |_, _| {})?;
+                success = passed(follower, &outcome);
             }
             successes += usize::from(success);
         }

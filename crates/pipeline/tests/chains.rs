@@ -2,7 +2,7 @@
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_pipeline::config::RunConfig;
-use skillchain_pipeline::rollout::{run_learned, ChainPolicies, StageLimits};
+use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPolicies, StageLimits};
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
 use skillchain_rl::{Policy, Sac, SacConfig};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
@@ -15,6 +15,7 @@ fn loose_reach(name: &str) -> StageConfig {
         skill: Skill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false, k_distance: 0.0, k_tilt: 0.0 }),
         gripper: GripperMode::Open,
         episodes: Some(1),
+        continue_on_failure: false,
     }
 }
 
@@ -61,6 +62,30 @@ fn a_pool_that_cannot_fill_fails_clearly() {
     let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 2, limits: StageLimits { horizon: 5, stop_on_success: true, deterministic: true }, seed: 1 };
     let err = build_pool(&mut env, &stages, &mut policies, spec).unwrap_err().to_string();
     assert!(err.contains("0 times in 4 attempts"), "{err}");
+}
+
+#[test]
+fn a_stage_that_may_fail_hands_over_its_end_state_and_the_pool_keeps_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut first = loose_reach("first");
+    if let Skill::Reach(r) = &mut first.skill {
+        r.success_sq = [1e-12; 3];
+    }
+    let limits = StageLimits { horizon: 5, stop_on_success: true, deterministic: true };
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    let mut policies: ChainPolicies = vec![Some(random_policy(tmp.path(), 1)), Some(random_policy(tmp.path(), 2))];
+    for continue_on_failure in [false, true] {
+        let stages = vec![StageConfig { continue_on_failure, ..first.clone() }, loose_reach("second")];
+        env.reset(3);
+        let out = run_chain(&mut env, &stages, &mut policies, 2, limits, &mut |_, _, _| {}).unwrap();
+        assert!(!out[0].success && out[0].steps == 5, "{out:?}");
+        assert_eq!(out.len(), if continue_on_failure { 2 } else { 1 }, "the chain goes on only past a stage that may fail");
+        assert_eq!(chain_passed(&stages, &out, 2), continue_on_failure);
+        let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 1, limits, seed: 4 };
+        assert_eq!(build_pool(&mut env, &stages, &mut policies, spec).is_ok(), continue_on_failure);
+    }
+    let text = RunConfig::default().to_toml();
+    assert!(!text.contains("continue_on_failure"), "the paper's chains stop at a failed stage and do not write the key");
 }
 
 #[test]

@@ -54,6 +54,23 @@ pub fn axis_angle_mat(axis: &[f64; 3], angle: f64) -> [f64; 9] {
     ]
 }
 
+/// Transpose (for a rotation, its inverse) of a row-major 3x3 matrix.
+pub fn transpose(m: &[f64; 9]) -> [f64; 9] {
+    std::array::from_fn(|k| m[(k % 3) * 3 + k / 3])
+}
+
+/// Unit axis and angle (rad, in [0, pi]) of a row-major rotation matrix, through its quaternion; the axis
+/// is +z for the identity.
+pub fn mat_to_axis_angle(r: &[f64; 9]) -> ([f64; 3], f64) {
+    let q = mat_to_quat(r);
+    let (w, v) = if q[0] < 0.0 { (-q[0], [-q[1], -q[2], -q[3]]) } else { (q[0], [q[1], q[2], q[3]]) };
+    let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if norm < 1e-12 {
+        return ([0.0, 0.0, 1.0], 0.0);
+    }
+    (v.map(|x| x / norm), 2.0 * norm.atan2(w))
+}
+
 /// Row-major matrix times vector.
 pub fn mat_vec(m: &[f64; 9], v: &[f64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| (0..3).map(|k| m[i * 3 + k] * v[k]).sum())
@@ -98,6 +115,24 @@ mod tests {
         let v = mat_vec(&axis_angle_mat(&[0.0, 0.0, 1.0], PI / 2.0), &[1.0, 0.0, 0.0]);
         assert_relative_eq!(v[1], 1.0, epsilon = 1e-12);
         assert_relative_eq!(v[0], 0.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn axis_angle_is_recovered_from_the_matrix_and_the_transpose_inverts_it() {
+        let axis = [2.0_f64 / 7.0, -3.0 / 7.0, 6.0 / 7.0];
+        for angle in [0.4, 2.5, PI - 1e-9] {
+            let r = axis_angle_mat(&axis, angle);
+            let (a, th) = mat_to_axis_angle(&r);
+            assert_relative_eq!(th, angle, epsilon = 1e-6);
+            for i in 0..3 {
+                assert_relative_eq!(a[i], axis[i], epsilon = 1e-6);
+            }
+            let identity = mat_mul(&r, &transpose(&r));
+            for i in 0..9 {
+                assert_relative_eq!(identity[i], if i % 4 == 0 { 1.0 } else { 0.0 }, epsilon = 1e-12);
+            }
+        }
+        assert_eq!(mat_to_axis_angle(&axis_angle_mat(&axis, 0.0)).1, 0.0);
     }
 
     #[test]

@@ -32,6 +32,16 @@ pub struct StageConfig {
     /// 6000, assemble 10000). Training stops earlier at the success bar. `None` for scripted stages.
     #[serde(default)]
     pub episodes: Option<usize>,
+    /// The chain goes on to the next stage even when this one misses its success criterion (our
+    /// extension; default false = the paper's chains, which stop at a failed stage). The stage's own rate is
+    /// still reported against the paper's; meant for a learned stage followed by a scripted correction (a
+    /// `recentre` to the same point). A physics blow-up still ends the chain.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub continue_on_failure: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn default_gripper() -> GripperMode {
@@ -48,7 +58,7 @@ const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
 
 fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
     let episodes = paper_budget(name, &skill);
-    StageConfig { name: name.into(), skill, gripper, episodes }
+    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false }
 }
 
 /// The paper's episode budget of each learned stage (section 5).

@@ -57,15 +57,20 @@ impl TaskEnv {
     }
 
     /// Starts a new episode: robot at the nominal pose plus seeded joint noise, objects at seeded placements.
+    /// The arm's nominal start pose for this task (`env.init_qpos`, or the door's own), rad.
+    pub fn home_qpos(&self) -> [f64; 7] {
+        match self.task {
+            TaskKind::Door => self.config.door.init_qpos.unwrap_or(self.config.init_qpos),
+            _ => self.config.init_qpos,
+        }
+    }
+
     /// The same seed always gives the same state, bit for bit.
     pub fn reset(&mut self, seed: u64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         self.sim.reset_data();
         let noise = Normal::new(0.0, self.config.init_noise_std.max(0.0)).expect("validated std");
-        let nominal = match self.task {
-            TaskKind::Door => self.config.door.init_qpos.unwrap_or(self.config.init_qpos),
-            _ => self.config.init_qpos,
-        };
+        let nominal = self.home_qpos();
         let q: [f64; 7] = std::array::from_fn(|i| nominal[i] + noise.sample(&mut rng));
         self.sim.set_arm_q(&q);
         self.sim.set_gripper(self.config.init_finger_opening);

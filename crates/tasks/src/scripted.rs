@@ -138,6 +138,46 @@ pub struct OrientSkill {
     pub joint_margin: f64,
 }
 
+/// Scripted realign (our extension; no stage of the paper's chains): when the hand misses the align
+/// criterion (Eq. 18: dtheta^2 < `success_pitch_sq`, dphi^2 < `success_yaw_sq`), it turns rigidly about
+/// the grip site over `steps` control steps, gripper open, to point straight down with its pitch on the
+/// nut's and its yaw on the nut's modulo a half turn (of the two, the one orient would pick for the wrist,
+/// `joint_margin`); an aligned hand is left alone. With `home_steps`, the arm first moves in joint space
+/// to the reset's nominal pose (`env.init_qpos`, hand pointing down), away from the joint limits a failed
+/// align tends to end at. Meant after a learned align that may fail
+/// (`continue_on_failure`): the shipped round-nut align ended 12 of 391 episodes with the hand rolled up to
+/// 1.5 rad or joints at their limits (`examples/probe_reach`). Succeeds when the align criterion holds at
+/// the end. Tracked by damped least-squares IK under the joint impedance `kp`/`kd`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RealignSkill {
+    /// Control steps the turn takes (at a constant rate).
+    pub steps: usize,
+    /// Joint stiffness (N m/rad) and damping (N m s/rad) of the tracking impedance.
+    pub kp: f64,
+    pub kd: f64,
+    /// As orient's: the shorter yaw turn is taken unless it brings the wrist within this margin of its
+    /// limit, rad.
+    pub joint_margin: f64,
+    /// Control steps of the joint-space move to the nominal pose before the turn (default 0: none).
+    #[serde(default)]
+    pub home_steps: usize,
+    /// The align criterion checked before and after (Eq. 18: 0.01 and 0.001 rad^2).
+    pub success_pitch_sq: f64,
+    pub success_yaw_sq: f64,
+}
+
+impl RealignSkill {
+    /// # Errors
+    /// A message naming the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        ok(self.steps >= 1, "steps", "must be >= 1")?;
+        ok([self.kp, self.kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")?;
+        ok(self.joint_margin.is_finite() && (0.0..PI / 2.0).contains(&self.joint_margin), "joint_margin", "must be in [0, pi/2)")?;
+        ok([self.success_pitch_sq, self.success_yaw_sq].iter().all(|x| x.is_finite() && *x > 0.0), "success_pitch_sq/success_yaw_sq", "must be finite and > 0")
+    }
+}
+
 /// Scripted return over the target (our extension; no stage of the paper's chains): over `steps` control
 /// steps the grip site moves along the straight line to `target + offset`, gripper open, orientation kept.
 /// The learned nut align turns the hand with no term holding its position (Eq. 10), and handed the

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use skillchain_sim::math::wrap_half_turn;
 use std::f64::consts::PI;
 
-pub use crate::scripted::{fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RecentreSkill};
+pub use crate::scripted::{fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RealignSkill, RecentreSkill};
 
 /// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -147,23 +147,25 @@ pub enum Skill {
     Grasp(GraspSkill),
     Orient(OrientSkill),
     Recentre(RecentreSkill),
+    Realign(RealignSkill),
     Put(PutSkill),
 }
 
 impl Skill {
-    /// True for skills trained with SAC; grasp, orient, recentre and put are scripted.
+    /// True for skills trained with SAC; grasp, orient, recentre, realign and put are scripted.
     pub fn is_learned(&self) -> bool {
-        !matches!(self, Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Put(_))
+        !matches!(self, Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_))
     }
 
     /// Whether the skill fits a scene, judged from one state of it: a learned skill needs the objects its
-    /// reward reads, the orientation needs the stack's two cubes, the recentring its target; grasp and put
-    /// fit every scene.
+    /// reward reads, the orientation needs the stack's two cubes, the recentring its target, the realign
+    /// the nut; grasp and put fit every scene.
     pub fn applies_to(&self, q: &Quantities) -> bool {
         match self {
             Skill::Grasp(_) | Skill::Put(_) => true,
             Skill::Orient(_) => matches!(q.objects, Objects::Stack { .. }),
             Skill::Recentre(r) => reach_point(r.target, &r.offset, q).is_some(),
+            Skill::Realign(_) => matches!(q.objects, Objects::Nut { .. }),
             _ => evaluate(self, q).is_some(),
         }
     }
@@ -201,6 +203,7 @@ impl Skill {
             Skill::Grasp(s) => s.validate(),
             Skill::Orient(s) => s.validate(),
             Skill::Recentre(s) => s.validate(),
+            Skill::Realign(s) => s.validate(),
             Skill::Put(s) => s.validate(),
         }
     }
@@ -266,9 +269,7 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             Some((s.k * e2, e2 < s.success_sq))
         }
         Skill::Align(s) => {
-            let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
-            let dpitch2 = (q.ee.rpy[1] - nut_rpy[1]).powi(2);
-            let dyaw2 = wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2);
+            let [dpitch2, dyaw2] = align_errors_sq(q)?;
             let r = s.k_pitch * dpitch2 + s.k_yaw * dyaw2;
             Some((r, dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq))
         }
@@ -284,8 +285,15 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up);
             Some((r, below(&e2, &s.success_sq) && square && level && still))
         }
-        Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Put(_) => None,
+        Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => None,
     }
+}
+
+/// The squared pitch and yaw differences (rad^2) between the tool frame and the nut that align's reward and
+/// success read (Eq. 10, 18), the yaw modulo a half turn; `None` outside the nut scenes.
+pub fn align_errors_sq(q: &Quantities) -> Option<[f64; 2]> {
+    let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
+    Some([(q.ee.rpy[1] - nut_rpy[1]).powi(2), wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2)])
 }
 
 /// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,

@@ -23,11 +23,11 @@ pub fn contact_names(env: &TaskEnv, filter: &str) -> Vec<String> {
     d.contact()[..n].iter().map(|c| format!("{}-{}", name(c.geom1), name(c.geom2))).filter(|s| s.contains(filter)).collect()
 }
 
-/// Runs `stages[..k]` from the env's current state; true if every one of them succeeded (the state then
+/// Runs `stages[..k]` from the env's current state; true if every one of them passed (the state then
 /// hands over to stage `k`).
 pub fn reaches_stage(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut ChainPolicies, k: usize, limits: StageLimits) -> bool {
     let out = run_chain(env, stages, policies, k, limits, &mut |_, _, _| {}).expect("chain runs");
-    out.len() == k && out.iter().all(|o| o.success)
+    skillchain_pipeline::rollout::chain_passed(stages, &out, k)
 }
 
 /// Metres to whole millimetres, for printing.
