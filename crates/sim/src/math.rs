@@ -128,8 +128,8 @@ mod tests {
                 assert_relative_eq!(a[i], axis[i], epsilon = 1e-6);
             }
             let identity = mat_mul(&r, &transpose(&r));
-            for i in 0..9 {
-                assert_relative_eq!(identity[i], if i % 4 == 0 { 1.0 } else { 0.0 }, epsilon = 1e-12);
+            for (i, v) in identity.iter().enumerate() {
+                assert_relative_eq!(*v, if i % 4 == 0 { 1.0 } else { 0.0 }, epsilon = 1e-12);
             }
         }
         assert_eq!(mat_to_axis_angle(&axis_angle_mat(&axis, 0.0)).1, 0.0);
