@@ -5,10 +5,10 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
-/// "orient", "finish-above", "realign", "recentre" and "put" the scripted stages (no policy file). Floors sit below what the 10 smoke
-/// episodes (seed 77, one evaluation per task) score and above what they scored before the scripted
-/// corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 98.35 %, nut-round 93.20 %, nut-square 48.6 %). The door grasp and
+/// "orient", "finish-reach", "finish-above", "realign", "recentre" and "put" the scripted stages (no policy
+/// file). Floors sit below what the 10 smoke episodes (seed 77, one evaluation per task) score and above
+/// what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
+/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 48.6 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (smoke: 5 of 6 puts seated against 6 of 6).
 const FLOORS: &[(&str, &str, f64)] = &[
@@ -18,6 +18,7 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "chain", 0.9),
     ("stack", "reach-above", 0.9),
     ("stack", "orient", 1.0),
+    ("stack", "finish-reach", 1.0),
     ("stack", "reach", 0.9),
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.9),
@@ -53,7 +54,7 @@ fn shipped_policies_load_and_score_above_a_floor() {
     let mut reports: Vec<(&str, serde_json::Value)> = Vec::new();
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
-        let learned = !["chain", "grasp", "orient", "finish-above", "realign", "recentre", "put"].contains(&stage);
+        let learned = !["chain", "grasp", "orient", "finish-reach", "finish-above", "realign", "recentre", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         if !reports.iter().any(|(t, _)| *t == task) {
             reports.push((task, smoke_report(&dir, task)));
