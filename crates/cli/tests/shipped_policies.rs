@@ -8,9 +8,9 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// "orient", "finish-reach", "finish-above", "realign", "recentre" and "put" the scripted stages (no policy
 /// file). Floors sit below what the 10 smoke episodes (seed 77, one evaluation per task) score and above
 /// what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 48.6 %). The door grasp and
+/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 54.20 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
-/// put fails without its levelling (smoke: 5 of 6 puts seated against 6 of 6).
+/// put fails without its levelling (smoke: 5 of 7 puts seated against 6 of 7).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.9),
     ("door", "grasp", 0.9),
@@ -33,8 +33,11 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "put", 0.9),
     ("nut-round", "chain", 0.8),
     ("nut-square", "reach-above", 0.7),
+    ("nut-square", "finish-above", 1.0),
+    ("nut-square", "realign", 1.0),
+    ("nut-square", "recentre", 1.0),
     ("nut-square", "reach-handle", 0.7),
-    ("nut-square", "put", 0.9),
+    ("nut-square", "put", 0.8),
     ("nut-square", "chain", 0.4),
 ];
 
