@@ -4,7 +4,9 @@
 //!
 //! One chain run per episode yields both: stage k's rate in a trial is its successes over the episodes that
 //! reached it (so its start states are exactly those produced by successful earlier stages, as in the
-//! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded.
+//! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded (or,
+//! for a stage with `continue_on_failure`, failed and handed over: `rollout::passed`; the report counts
+//! those per stage).
 use crate::config::RunConfig;
 use crate::rollout::{chain_passed, passed, run_chain, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};

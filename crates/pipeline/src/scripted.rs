@@ -1,5 +1,6 @@
-//! The scripted stages run on the simulation: grasp, finger orientation, recentring, realign and put, and the IK +
-//! joint impedance motions they are made of (straight lines, rigid turns of the hand).
+//! The scripted stages run on the simulation: grasp, finger orientation, recentring, realign and put, and
+//! the IK + joint impedance motions they are made of (straight lines, rigid turns of the hand, joint-space
+//! moves).
 use crate::rollout::{step_or_unstable, StageOutcome, GRIPPER};
 use skillchain_sim::{ik, math, JointImpedance, SimError};
 use skillchain_tasks::objects::ObjectHandles;
