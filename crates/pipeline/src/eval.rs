@@ -8,10 +8,11 @@
 //! for a stage with `continue_on_failure`, failed and handed over: `rollout::passed`; the report counts
 //! those per stage).
 use crate::config::RunConfig;
-use crate::rollout::{chain_passed, passed, run_chain, StageLimits};
+use crate::rollout::{chain_passed, passed, run_chain, StageLimits, StageOutcome};
 use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
+use skillchain_tasks::chains::StageConfig;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
 
@@ -50,6 +51,44 @@ pub struct StageRates {
     pub attempts: Vec<u64>,
     /// Episodes per trial in which this stage failed and the chain went on (`continue_on_failure`).
     pub continued: Vec<u64>,
+    /// The stage's rate over the episodes in which every earlier stage succeeded: the paper's protocol
+    /// (Remark 1). The same as `trials`/`mean` unless an earlier stage may fail.
+    pub after_successes: Rates,
+}
+
+/// Per-stage, per-trial counts of one evaluation.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Tally {
+    /// Episodes that reached the stage, and those in which it succeeded.
+    pub attempts: Vec<Vec<u64>>,
+    pub successes: Vec<Vec<u64>>,
+    /// Failures the chain went on past (`continue_on_failure`).
+    pub continued: Vec<Vec<u64>>,
+    /// As `attempts`/`successes`, over the episodes in which every earlier stage succeeded.
+    pub clean_attempts: Vec<Vec<u64>>,
+    pub clean_successes: Vec<Vec<u64>>,
+}
+
+impl Tally {
+    pub fn new(stages: usize, trials: usize) -> Self {
+        let zeros = vec![vec![0u64; trials]; stages];
+        Self { attempts: zeros.clone(), successes: zeros.clone(), continued: zeros.clone(), clean_attempts: zeros.clone(), clean_successes: zeros }
+    }
+
+    /// Counts one episode's outcomes (from `run_chain` over `stages`) in `trial`.
+    pub fn record(&mut self, trial: usize, stages: &[StageConfig], outcomes: &[StageOutcome]) {
+        let mut clean = true;
+        for (k, o) in outcomes.iter().enumerate() {
+            self.attempts[k][trial] += 1;
+            self.successes[k][trial] += u64::from(o.success);
+            self.continued[k][trial] += u64::from(!o.success && passed(&stages[k], o));
+            if clean {
+                self.clean_attempts[k][trial] += 1;
+                self.clean_successes[k][trial] += u64::from(o.success);
+            }
+            clean &= o.success;
+        }
+    }
 }
 
 /// The full report (`eval --json` prints it).
@@ -96,21 +135,15 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     let stages = req.cfg.chains.of(req.task);
     let (n, mut policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
-    let mut attempts = vec![vec![0u64; req.trials]; stages.len()];
-    let mut successes = vec![vec![0u64; req.trials]; stages.len()];
-    let mut continued = vec![vec![0u64; req.trials]; stages.len()];
+    let mut tally = Tally::new(stages.len(), req.trials);
     let mut chain = vec![0u64; req.trials];
     let mut unstable = 0;
     for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
             let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) }, &mut |_, _, _| {})?;
-            for (k, o) in outcomes.iter().enumerate() {
-                attempts[k][trial] += 1;
-                successes[k][trial] += u64::from(o.success);
-                continued[k][trial] += u64::from(!o.success && passed(&stages[k], o));
-                unstable += u64::from(o.unstable);
-            }
+            tally.record(trial, stages, &outcomes);
+            unstable += outcomes.iter().map(|o| u64::from(o.unstable)).sum::<u64>();
             chain[trial] += u64::from(n == stages.len() && chain_passed(stages, &outcomes, n));
             progress(trial * req.episodes + e + 1);
         }
@@ -120,8 +153,11 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         .iter()
         .enumerate()
         .map(|(k, s)| {
-            let trials: Vec<f64> = (0..req.trials).map(|t| rate(successes[k][t], attempts[k][t])).collect();
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts: attempts[k].clone(), continued: continued[k].clone() }
+            let trials: Vec<f64> = (0..req.trials).map(|t| rate(tally.successes[k][t], tally.attempts[k][t])).collect();
+            let clean: Vec<f64> = (0..req.trials).map(|t| rate(tally.clean_successes[k][t], tally.clean_attempts[k][t])).collect();
+            let after_successes = Rates { mean: mean(&clean), trials: clean };
+            let (attempts, continued) = (tally.attempts[k].clone(), tally.continued[k].clone());
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts, continued, after_successes }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
@@ -173,6 +209,10 @@ impl EvalReport {
         for s in self.stages.iter().filter(|s| s.continued.iter().any(|&c| c > 0)) {
             let per_trial: Vec<String> = s.continued.iter().map(u64::to_string).collect();
             out.push_str(&format!("{}: failures the chain went on past (continue_on_failure), per trial: {}\n", s.name, per_trial.join(" / ")));
+        }
+        for s in self.stages.iter().filter(|s| s.trained && s.after_successes.trials != s.trials) {
+            let mean = 100.0 * s.after_successes.mean;
+            out.push_str(&format!("{}: {mean:.2}% over the episodes in which every earlier stage succeeded (the paper's protocol)\n", s.name));
         }
         out
     }

@@ -2,7 +2,8 @@
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_pipeline::config::RunConfig;
-use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPolicies, StageLimits};
+use skillchain_pipeline::eval::Tally;
+use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPolicies, StageLimits, StageOutcome};
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
 use skillchain_rl::{Policy, Sac, SacConfig};
 use skillchain_tasks::chains::{GripperMode, StageConfig};
@@ -131,4 +132,18 @@ fn sampled_actions_differ_from_the_mean_and_replay_identically_from_the_same_see
     assert_eq!(run(false), run(false), "same policy seed, same samples");
     assert_ne!(run(false), run(true), "samples are not the mean action");
     assert_eq!(run(true), run(true));
+}
+
+#[test]
+fn the_tally_counts_stages_after_a_continued_failure_apart_from_the_papers_protocol() {
+    let stages = vec![StageConfig { continue_on_failure: true, ..loose_reach("a") }, loose_reach("b"), loose_reach("c")];
+    let out = |success: bool| StageOutcome { success, steps: 1, unstable: false };
+    let mut tally = Tally::new(3, 1);
+    tally.record(0, &stages, &[out(false), out(true), out(false)]);
+    tally.record(0, &stages, &[out(true), out(true), out(true)]);
+    assert_eq!(tally.attempts, [[2], [2], [2]]);
+    assert_eq!(tally.successes, [[1], [2], [1]]);
+    assert_eq!(tally.continued, [[1], [0], [0]]);
+    assert_eq!(tally.clean_attempts, [[2], [1], [1]], "after a's failure, b and c are outside the paper's sample");
+    assert_eq!(tally.clean_successes, [[1], [1], [1]]);
 }
