@@ -138,13 +138,13 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     let mut tally = Tally::new(stages.len(), req.trials);
     let mut chain = vec![0u64; req.trials];
     let mut unstable = 0;
-    for trial in 0..req.trials {
+    for (trial, chained) in chain.iter_mut().enumerate() {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
             let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) }, &mut |_, _, _| {})?;
             tally.record(trial, stages, &outcomes);
             unstable += outcomes.iter().map(|o| u64::from(o.unstable)).sum::<u64>();
-            chain[trial] += u64::from(n == stages.len() && chain_passed(stages, &outcomes, n));
+            *chained += u64::from(n == stages.len() && chain_passed(stages, &outcomes, n));
             progress(trial * req.episodes + e + 1);
         }
     }
