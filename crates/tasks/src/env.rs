@@ -56,7 +56,6 @@ impl TaskEnv {
         &self.objects
     }
 
-    /// Starts a new episode: robot at the nominal pose plus seeded joint noise, objects at seeded placements.
     /// The arm's nominal start pose for this task (`env.init_qpos`, or the door's own), rad.
     pub fn home_qpos(&self) -> [f64; 7] {
         match self.task {
@@ -65,6 +64,7 @@ impl TaskEnv {
         }
     }
 
+    /// Starts a new episode: robot at the nominal pose plus seeded joint noise, objects at seeded placements.
     /// The same seed always gives the same state, bit for bit.
     pub fn reset(&mut self, seed: u64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);

@@ -1,5 +1,5 @@
-//! The scripted skills: grasp, finger orientation, recentring and put (their parameters, validation and
-//! the put's placed-state check). `skillchain-pipeline` runs them on the simulation.
+//! The scripted skills: grasp, finger orientation, recentring, realign and put (their parameters,
+//! validation and the put's placed-state check). `skillchain-pipeline` runs them on the simulation.
 use crate::quantities::{Objects, Quantities};
 use crate::skills::{ok, ReachTarget};
 use serde::{Deserialize, Serialize};
@@ -146,7 +146,7 @@ pub struct OrientSkill {
 /// to the reset's nominal pose (`env.init_qpos`, hand pointing down), away from the joint limits a failed
 /// align tends to end at. Meant after a learned align that may fail
 /// (`continue_on_failure`): the shipped round-nut align ended 12 of 391 episodes with the hand rolled up to
-/// 1.5 rad or joints at their limits (`examples/probe_reach`). Succeeds when the align criterion holds at
+/// 1.5 rad or joints at their limits (`examples/probe_realign`). Succeeds when the align criterion holds at
 /// the end. Tracked by damped least-squares IK under the joint impedance `kp`/`kd`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -171,9 +171,8 @@ impl RealignSkill {
     /// # Errors
     /// A message naming the offending field.
     pub fn validate(&self) -> Result<(), String> {
-        ok(self.steps >= 1, "steps", "must be >= 1")?;
-        ok([self.kp, self.kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")?;
-        ok(self.joint_margin.is_finite() && (0.0..PI / 2.0).contains(&self.joint_margin), "joint_margin", "must be in [0, pi/2)")?;
+        motion_ok(self.steps, self.kp, self.kd)?;
+        joint_margin_ok(self.joint_margin)?;
         ok([self.success_pitch_sq, self.success_yaw_sq].iter().all(|x| x.is_finite() && *x > 0.0), "success_pitch_sq/success_yaw_sq", "must be finite and > 0")
     }
 }
@@ -201,10 +200,20 @@ impl RecentreSkill {
     /// # Errors
     /// A message naming the offending field.
     pub fn validate(&self) -> Result<(), String> {
-        ok(self.steps >= 1, "steps", "must be >= 1")?;
-        ok([self.kp, self.kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")?;
+        motion_ok(self.steps, self.kp, self.kd)?;
         ok(self.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
     }
+}
+
+/// A scripted motion's step count (>= 1) and tracking gains (finite, > 0).
+fn motion_ok(steps: usize, kp: f64, kd: f64) -> Result<(), String> {
+    ok(steps >= 1, "steps", "must be >= 1")?;
+    ok([kp, kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")
+}
+
+/// The wrist margin of orient and realign, rad, in [0, pi/2).
+fn joint_margin_ok(margin: f64) -> Result<(), String> {
+    ok(margin.is_finite() && (0.0..PI / 2.0).contains(&margin), "joint_margin", "must be in [0, pi/2)")
 }
 
 impl GraspSkill {
@@ -222,9 +231,8 @@ impl OrientSkill {
     /// # Errors
     /// A message naming the offending field.
     pub fn validate(&self) -> Result<(), String> {
-        ok(self.steps >= 1, "steps", "must be >= 1")?;
-        ok([self.kp, self.kd].iter().all(|g| g.is_finite() && *g > 0.0), "kp/kd", "must be finite and > 0")?;
-        ok(self.joint_margin.is_finite() && (0.0..PI / 2.0).contains(&self.joint_margin), "joint_margin", "must be in [0, pi/2)")
+        motion_ok(self.steps, self.kp, self.kd)?;
+        joint_margin_ok(self.joint_margin)
     }
 }
 
