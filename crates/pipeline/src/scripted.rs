@@ -175,7 +175,8 @@ fn placed_object(q: &Quantities) -> Option<(Pose, [f64; 3])> {
     }
 }
 
-/// Scripted grasp: close the gripper while holding the arm; success when both pads touch the object.
+/// Scripted grasp: close the gripper while holding the arm (optionally centring first and lifting after);
+/// success when both pads touch the object.
 ///
 /// # Errors
 /// Simulation errors other than instability.
@@ -195,7 +196,13 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     if let Some(steps) = hold(env, 1.0, ArmHold::Free, s.close_steps, closing, hook)? {
         return unstable(steps);
     }
-    Ok(StageOutcome { success: env.quantities().grasping, steps: closing + s.close_steps, unstable: false })
+    let lifting = closing + s.close_steps;
+    if s.lift_steps > 0 {
+        if let Some(steps) = follow_line(env, [0.0, 0.0, s.lift_distance], s.lift_steps, (s.centre_kp, s.centre_kd, 1.0), lifting, hook)? {
+            return unstable(steps);
+        }
+    }
+    Ok(StageOutcome { success: env.quantities().grasping, steps: lifting + s.lift_steps, unstable: false })
 }
 
 /// Where a grasp closes: the door handle, cube A's centre, the nut handle.

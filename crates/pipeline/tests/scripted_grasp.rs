@@ -1,5 +1,7 @@
-//! The scripted grasp's centring: the grip site moves onto the grasp point before the gripper closes.
+//! The scripted grasp's centring (the grip site moves onto the grasp point before the gripper closes) and
+//! lift (the closed hand rises with the object).
 use skillchain_pipeline::rollout::run_grasp;
+use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::skills::{GraspSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
@@ -15,7 +17,7 @@ fn centring_brings_the_grip_site_onto_the_door_handle_before_closing() {
     let mut env = TaskEnv::new(TaskKind::Door, EnvConfig::default()).unwrap();
     env.reset(4);
     let before = handle_distance(&env);
-    let grasp = GraspSkill { close_steps: 1, settle_steps: 0, centre_steps: 40, centre_kp: 1000.0, centre_kd: 40.0 };
+    let grasp = GraspSkill { close_steps: 1, settle_steps: 0, centre_steps: 40, centre_kp: 1000.0, centre_kd: 40.0, lift_steps: 0, lift_distance: 0.0 };
     let out = run_grasp(&mut env, &grasp, &mut |_, _| {}).unwrap();
     let after = handle_distance(&env);
     assert_eq!(out.steps, 41);
@@ -27,8 +29,44 @@ fn centring_brings_the_grip_site_onto_the_door_handle_before_closing() {
 
 #[test]
 fn centring_without_stiffness_is_refused_by_validation() {
-    let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 5, centre_kp: 0.0, centre_kd: 0.0 };
+    let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 5, centre_kp: 0.0, centre_kd: 0.0, lift_steps: 0, lift_distance: 0.0 };
     let err = Skill::Grasp(grasp.clone()).validate().unwrap_err();
     assert!(err.contains("centre_kp"), "{err}");
     assert!(Skill::Grasp(GraspSkill { centre_kp: 1000.0, ..grasp }).validate().is_ok());
+}
+
+/// Cube A (4 cm) floating level between the fingers at the reset pose, each pad 1 mm from it, then grasped
+/// by `grasp`; returns the outcome and how far cube A rose (m).
+fn grasp_cube_between_the_fingers(grasp: &GraspSkill) -> (skillchain_pipeline::rollout::StageOutcome, f64) {
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    env.reset(3);
+    env.sim_mut().set_gripper(0.021);
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
+    let p = env.sim().grip_pos();
+    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
+    env.sim_mut().forward();
+    let z = |env: &TaskEnv| env.sim().data().qpos()[h.cube_a.qpos + 2];
+    let z0 = z(&env);
+    let out = run_grasp(&mut env, grasp, &mut |_, _| {}).unwrap();
+    (out, z(&env) - z0)
+}
+
+#[test]
+fn lifting_raises_the_grasped_object_by_the_lift_distance() {
+    let still = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 1000.0, centre_kd: 40.0, lift_steps: 0, lift_distance: 0.0 };
+    let lifted = GraspSkill { lift_steps: 20, lift_distance: 0.05, ..still.clone() };
+    let ((held, dz_held), (up, dz_up)) = (grasp_cube_between_the_fingers(&still), grasp_cube_between_the_fingers(&lifted));
+    assert!(held.success && up.success, "both grasps hold the cube: {held:?} {up:?}");
+    assert_eq!((held.steps, up.steps), (10, 30));
+    // Measured: the cube slips 7.3 mm while the fingers close; the lift leaves it 48.4 mm higher than that.
+    assert!((dz_up - dz_held - 0.05).abs() < 0.005, "lifted {} m more than held", dz_up - dz_held);
+}
+
+#[test]
+fn lifting_needs_stiffness_and_a_finite_distance() {
+    let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 0.0, centre_kd: 0.0, lift_steps: 20, lift_distance: 0.04 };
+    assert!(Skill::Grasp(grasp.clone()).validate().unwrap_err().contains("centre_kp"));
+    let stiff = GraspSkill { centre_kp: 1000.0, centre_kd: 40.0, ..grasp };
+    assert!(Skill::Grasp(stiff.clone()).validate().is_ok());
+    assert!(Skill::Grasp(GraspSkill { lift_distance: f64::NAN, ..stiff }).validate().unwrap_err().contains("lift_distance"));
 }

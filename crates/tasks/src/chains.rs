@@ -80,7 +80,7 @@ fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3
 }
 
 fn grasp() -> Skill {
-    Skill::Grasp(GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 0.0, centre_kd: 0.0 })
+    Skill::Grasp(GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 0.0, centre_kd: 0.0, lift_steps: 0, lift_distance: 0.0 })
 }
 
 fn put(check: PutCheck, xy_tolerance: f64, z_tolerance: f64) -> Skill {

@@ -26,11 +26,27 @@ pub struct GraspSkill {
     /// grasps. Tracked by damped least-squares IK under the joint impedance `centre_kp`/`centre_kd`.
     #[serde(default)]
     pub centre_steps: usize,
-    /// Joint stiffness (N m/rad) and damping (N m s/rad) of that impedance (required > 0 when centring).
+    /// Joint stiffness (N m/rad) and damping (N m s/rad) of that impedance, which the lift uses too
+    /// (required > 0 when centring or lifting).
     #[serde(default)]
     pub centre_kp: f64,
     #[serde(default)]
     pub centre_kd: f64,
+    /// After closing, lift the grip site straight up by `lift_distance` (m) over `lift_steps` control steps,
+    /// gripper closed, orientation kept; the grasp then succeeds if the pads still touch the object (our
+    /// extension; default 0 = no lift, the paper's grasp).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub lift_steps: usize,
+    #[serde(default, skip_serializing_if = "is_zero_f64")]
+    pub lift_distance: f64,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+fn is_zero_f64(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// What a put checks after releasing.
@@ -223,7 +239,8 @@ impl GraspSkill {
         let s = self;
         ok(s.close_steps >= 1, "close_steps", "must be >= 1")?;
         ok([s.centre_kp, s.centre_kd].iter().all(|g| g.is_finite() && *g >= 0.0), "centre_kp/centre_kd", "must be finite and >= 0")?;
-        ok(s.centre_steps == 0 || s.centre_kp > 0.0, "centre_steps/centre_kp", "centre_kp must be > 0 when centre_steps > 0")
+        ok(s.centre_steps + s.lift_steps == 0 || s.centre_kp > 0.0, "centre_steps/lift_steps/centre_kp", "centre_kp must be > 0 when centring or lifting")?;
+        ok(s.lift_distance.is_finite() && s.lift_distance >= 0.0, "lift_distance", "must be finite and >= 0")
     }
 }
 
