@@ -36,7 +36,7 @@ fn main() {
         }
         env.reset(9000 + e);
         let out = run_chain(&mut env, stages, &mut policies, k, limits, &mut |_, _, _| {}).unwrap();
-        if skillchain_pipeline::rollout::chain_passed(stages, &out, k) {
+        if out.passed(stages, k) {
             handed += 1;
             let off = off_table_while_held(&mut env, slack, e);
             lost += off as usize;
@@ -44,7 +44,7 @@ fn main() {
                 println!("episode {e}: off {off} block {:?} mm base {:?} mm", mm(block.pos), mm(base.pos));
             }
         } else {
-            let failed = out.len() - 1;
+            let failed = out.last.len() - 1;
             fails[failed] += 1;
             if Some(failed) == grasp {
                 env.reset(9000 + e);

@@ -4,7 +4,7 @@
 //! MP4 goes through `ffmpeg` if installed.
 use crate::config::RunConfig;
 use crate::eval::eval_seed;
-use crate::rollout::{chain_passed, run_chain, StageLimits};
+use crate::rollout::{run_chain, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
 use skillchain_sim::render::{OffscreenRenderer, RenderError};
 use skillchain_sim::SimError;
@@ -192,7 +192,7 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
     let (mut frames, mut chain_success, mut failure) = (0, Vec::new(), None::<String>);
     for e in 0..req.episodes {
         env.reset(eval_seed(req.seed, 0, e));
-        let outcomes = run_chain(&mut env, stages, &mut policies, stages.len(), StageLimits::of(&req.cfg.training), &mut |env, k, t| {
+        let run = run_chain(&mut env, stages, &mut policies, stages.len(), StageLimits::of(&req.cfg.training), &mut |env, k, t| {
             if t % req.frame_every.max(1) != 0 || failure.is_some() {
                 return;
             }
@@ -203,7 +203,7 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
                 Err(err) => failure = Some(err),
             }
         })?;
-        chain_success.push(chain_passed(stages, &outcomes, stages.len()));
+        chain_success.push(run.passed(stages, stages.len()));
     }
     let write_err = |message: String| AnimationError::Write { path: out.display().to_string(), message };
     if let Some(message) = failure {

@@ -242,6 +242,11 @@ fn validate_chain(task: TaskKind, stages: &[StageConfig], env_cfg: &EnvConfig) -
             return Err(invalid(stage_key, format!("skill does not apply to the {task} scene")));
         }
         s.skill.validate().map_err(|reason| invalid(&stage_key, reason))?;
+        if let Some(r) = &s.retry {
+            if !stages[..i].iter().any(|o| o.name == r.from) || r.times == 0 {
+                return Err(invalid(stage_key, "retry: `from` must name an earlier stage and `times` be >= 1"));
+            }
+        }
     }
     Ok(())
 }

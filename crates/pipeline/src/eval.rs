@@ -8,7 +8,7 @@
 //! for a stage with `continue_on_failure`, failed and handed over: `rollout::passed`; the report counts
 //! those per stage).
 use crate::config::RunConfig;
-use crate::rollout::{chain_passed, passed, run_chain, StageLimits, StageOutcome};
+use crate::rollout::{passed, run_chain, ChainRun, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
@@ -51,6 +51,8 @@ pub struct StageRates {
     pub attempts: Vec<u64>,
     /// Episodes per trial in which this stage failed and the chain went on (`continue_on_failure`).
     pub continued: Vec<u64>,
+    /// Times per trial this stage failed and sent the chain back to an earlier stage (`retry`).
+    pub retried: Vec<u64>,
     /// The stage's rate over the episodes in which every earlier stage succeeded: the paper's protocol
     /// (Remark 1). The same as `trials`/`mean` unless an earlier stage may fail.
     pub after_successes: Rates,
@@ -64,6 +66,8 @@ pub struct Tally {
     pub successes: Vec<Vec<u64>>,
     /// Failures the chain went on past (`continue_on_failure`).
     pub continued: Vec<Vec<u64>>,
+    /// Failures that sent the chain back (`retry`), on every pass.
+    pub retried: Vec<Vec<u64>>,
     /// As `attempts`/`successes`, over the episodes in which every earlier stage succeeded.
     pub clean_attempts: Vec<Vec<u64>>,
     pub clean_successes: Vec<Vec<u64>>,
@@ -72,13 +76,17 @@ pub struct Tally {
 impl Tally {
     pub fn new(stages: usize, trials: usize) -> Self {
         let zeros = vec![vec![0u64; trials]; stages];
-        Self { attempts: zeros.clone(), successes: zeros.clone(), continued: zeros.clone(), clean_attempts: zeros.clone(), clean_successes: zeros }
+        Self { attempts: zeros.clone(), successes: zeros.clone(), continued: zeros.clone(), retried: zeros.clone(), clean_attempts: zeros.clone(), clean_successes: zeros }
     }
 
-    /// Counts one episode's outcomes (from `run_chain` over `stages`) in `trial`.
-    pub fn record(&mut self, trial: usize, stages: &[StageConfig], outcomes: &[StageOutcome]) {
+    /// Counts one episode (from `run_chain` over `stages`) in `trial`: each stage's first outcome, and
+    /// the retries a failed stage sent the chain back for.
+    pub fn record(&mut self, trial: usize, stages: &[StageConfig], run: &ChainRun) {
+        for &k in &run.retried {
+            self.retried[k][trial] += 1;
+        }
         let mut clean = true;
-        for (k, o) in outcomes.iter().enumerate() {
+        for (k, o) in run.first.iter().enumerate() {
             self.attempts[k][trial] += 1;
             self.successes[k][trial] += u64::from(o.success);
             self.continued[k][trial] += u64::from(!o.success && passed(&stages[k], o));
@@ -101,6 +109,8 @@ pub struct EvalReport {
     pub stochastic: bool,
     pub stages: Vec<StageRates>,
     pub chain: Rates,
+    /// Episodes per trial whose chain passed only after a failed stage sent it back (`retry`).
+    pub saved_by_retry: Vec<u64>,
     /// Episodes cut short by a physics blow-up (counted as failures).
     pub unstable_episodes: u64,
 }
@@ -136,15 +146,18 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     let (n, mut policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut tally = Tally::new(stages.len(), req.trials);
-    let mut chain = vec![0u64; req.trials];
+    let (mut chain, mut saved) = (vec![0u64; req.trials], vec![0u64; req.trials]);
     let mut unstable = 0;
-    for (trial, chained) in chain.iter_mut().enumerate() {
+    let limits = StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) };
+    for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
-            let outcomes = run_chain(&mut env, stages, &mut policies, n, StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) }, &mut |_, _, _| {})?;
-            tally.record(trial, stages, &outcomes);
-            unstable += outcomes.iter().map(|o| u64::from(o.unstable)).sum::<u64>();
-            *chained += u64::from(n == stages.len() && chain_passed(stages, &outcomes, n));
+            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |_, _, _| {})?;
+            tally.record(trial, stages, &run);
+            unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));
+            let passed = n == stages.len() && run.passed(stages, n);
+            chain[trial] += u64::from(passed);
+            saved[trial] += u64::from(passed && !run.retried.is_empty());
             progress(trial * req.episodes + e + 1);
         }
     }
@@ -156,8 +169,8 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
             let trials: Vec<f64> = (0..req.trials).map(|t| rate(tally.successes[k][t], tally.attempts[k][t])).collect();
             let clean: Vec<f64> = (0..req.trials).map(|t| rate(tally.clean_successes[k][t], tally.clean_attempts[k][t])).collect();
             let after_successes = Rates { mean: mean(&clean), trials: clean };
-            let (attempts, continued) = (tally.attempts[k].clone(), tally.continued[k].clone());
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts, continued, after_successes }
+            let (attempts, continued, retried) = (tally.attempts[k].clone(), tally.continued[k].clone(), tally.retried[k].clone());
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts, continued, retried, after_successes }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
@@ -168,6 +181,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         stochastic: req.stochastic,
         stages: stage_rates,
         chain: Rates { mean: mean(&chain_trials), trials: chain_trials },
+        saved_by_retry: saved,
         unstable_episodes: unstable,
     })
 }
@@ -209,6 +223,10 @@ impl EvalReport {
         for s in self.stages.iter().filter(|s| s.continued.iter().any(|&c| c > 0)) {
             let per_trial: Vec<String> = s.continued.iter().map(u64::to_string).collect();
             out.push_str(&format!("{}: failures the chain went on past (continue_on_failure), per trial: {}\n", s.name, per_trial.join(" / ")));
+        }
+        for s in self.stages.iter().filter(|s| s.retried.iter().any(|&c| c > 0)) {
+            let per_trial = |v: &[u64]| v.iter().map(u64::to_string).collect::<Vec<_>>().join(" / ");
+            out.push_str(&format!("{}: failures that sent the chain back (retry), per trial: {}; chains passed after a retry: {}\n", s.name, per_trial(&s.retried), per_trial(&self.saved_by_retry)));
         }
         for s in self.stages.iter().filter(|s| s.trained && s.after_successes.trials != s.trials) {
             let mean = 100.0 * s.after_successes.mean;

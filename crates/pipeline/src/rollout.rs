@@ -139,8 +139,27 @@ pub fn chain_passed(stages: &[StageConfig], outcomes: &[StageOutcome], end: usiz
     outcomes.len() == end && stages.iter().zip(outcomes).all(|(s, o)| passed(s, o))
 }
 
+/// One episode of a chain ([`run_chain`]).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ChainRun {
+    /// Each stage's outcome the first time it ran, in chain order: what its own rate counts.
+    pub first: Vec<StageOutcome>,
+    /// Each stage's outcome the last time it ran (after any retry): whether the chain passed.
+    pub last: Vec<StageOutcome>,
+    /// The stages whose failure sent the chain back (`StageConfig::retry`), in the order it happened.
+    pub retried: Vec<usize>,
+}
+
+impl ChainRun {
+    /// Whether the run covered all `end` stages and every one passed the last time it ran.
+    pub fn passed(&self, stages: &[StageConfig], end: usize) -> bool {
+        chain_passed(stages, &self.last, end)
+    }
+}
+
 /// Runs `stages[..end]` in order from the env's current state, stopping at the first stage that did not
-/// pass ([`passed`]). Returns the outcome of every stage that ran.
+/// pass ([`passed`]), unless it may send the chain back to an earlier stage (`retry`), which then runs on
+/// from the state the failed stage left.
 ///
 /// # Errors
 /// Simulation errors.
@@ -151,14 +170,36 @@ pub fn run_chain(
     end: usize,
     limits: StageLimits,
     hook: StepHook<'_>,
-) -> Result<Vec<StageOutcome>, SimError> {
-    let mut outcomes = Vec::with_capacity(end);
-    for (k, stage) in stages[..end].iter().enumerate() {
+) -> Result<ChainRun, SimError> {
+    let mut run = ChainRun { first: Vec::with_capacity(end), last: Vec::with_capacity(end), retried: Vec::new() };
+    let mut retries_left: Vec<usize> = stages.iter().map(|s| s.retry.as_ref().map_or(0, |r| r.times)).collect();
+    let mut k = 0;
+    while k < end {
+        let stage = &stages[k];
         let out = run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
-        outcomes.push(out);
-        if !passed(stage, &out) {
-            break;
+        if run.first.len() == k {
+            run.first.push(out);
+        }
+        run.last.truncate(k);
+        run.last.push(out);
+        if passed(stage, &out) {
+            k += 1;
+            continue;
+        }
+        match retry_target(stages, k) {
+            Some(back) if !out.unstable && retries_left[k] > 0 => {
+                retries_left[k] -= 1;
+                run.retried.push(k);
+                k = back;
+            }
+            _ => break,
         }
     }
-    Ok(outcomes)
+    Ok(run)
+}
+
+/// Index of the earlier stage a failed `stages[k]` sends the chain back to, if it has a retry.
+fn retry_target(stages: &[StageConfig], k: usize) -> Option<usize> {
+    let from = &stages[k].retry.as_ref()?.from;
+    stages[..k].iter().position(|s| &s.name == from)
 }

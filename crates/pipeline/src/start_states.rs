@@ -1,7 +1,7 @@
 //! Start states of a stage (paper Remark 1): states produced by running the previous stages — trained
 //! policies acting deterministically and the scripted actions — from fresh randomised resets, kept where
 //! every previous stage met its success criterion (or may fail, `continue_on_failure`).
-use crate::rollout::{chain_passed, run_chain, ChainPolicies, StageLimits};
+use crate::rollout::{run_chain, ChainPolicies, StageLimits};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_sim::{SimError, SimState};
@@ -59,8 +59,7 @@ pub fn build_pool(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut Chai
         }
         pool.attempts += 1;
         env.reset(rng.next_u64());
-        let outcomes = run_chain(env, stages, policies, stage_index, limits, &mut |_, _, _| {})?;
-        if chain_passed(stages, &outcomes, stage_index) {
+        if run_chain(env, stages, policies, stage_index, limits, &mut |_, _, _| {})?.passed(stages, stage_index) {
             pool.states.push(env.snapshot());
         }
     }

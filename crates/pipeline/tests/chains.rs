@@ -3,10 +3,10 @@ use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_pipeline::config::RunConfig;
 use skillchain_pipeline::eval::Tally;
-use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPolicies, StageLimits, StageOutcome};
+use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPolicies, ChainRun, StageLimits, StageOutcome};
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
 use skillchain_rl::{Policy, Sac, SacConfig};
-use skillchain_tasks::chains::{GripperMode, StageConfig};
+use skillchain_tasks::chains::{GripperMode, Retry, StageConfig};
 use skillchain_tasks::skills::{ReachSkill, ReachTarget, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
@@ -17,6 +17,7 @@ fn loose_reach(name: &str) -> StageConfig {
         gripper: GripperMode::Open,
         episodes: Some(1),
         continue_on_failure: false,
+        retry: None,
     }
 }
 
@@ -79,9 +80,10 @@ fn a_stage_that_may_fail_hands_over_its_end_state_and_the_pool_keeps_it() {
         let stages = vec![StageConfig { continue_on_failure, ..first.clone() }, loose_reach("second")];
         env.reset(3);
         let out = run_chain(&mut env, &stages, &mut policies, 2, limits, &mut |_, _, _| {}).unwrap();
-        assert!(!out[0].success && out[0].steps == 5, "{out:?}");
-        assert_eq!(out.len(), if continue_on_failure { 2 } else { 1 }, "the chain goes on only past a stage that may fail");
-        assert_eq!(chain_passed(&stages, &out, 2), continue_on_failure);
+        assert!(!out.first[0].success && out.first[0].steps == 5, "{out:?}");
+        assert_eq!(out.last.len(), if continue_on_failure { 2 } else { 1 }, "the chain goes on only past a stage that may fail");
+        assert_eq!(chain_passed(&stages, &out.last, 2), continue_on_failure);
+        assert_eq!(out.first, out.last, "no retries");
         let spec = PoolSpec { stage_index: 1, size: 2, max_attempts_per_state: 1, limits, seed: 4 };
         assert_eq!(build_pool(&mut env, &stages, &mut policies, spec).is_ok(), continue_on_failure);
     }
@@ -139,11 +141,49 @@ fn the_tally_counts_stages_after_a_continued_failure_apart_from_the_papers_proto
     let stages = vec![StageConfig { continue_on_failure: true, ..loose_reach("a") }, loose_reach("b"), loose_reach("c")];
     let out = |success: bool| StageOutcome { success, steps: 1, unstable: false };
     let mut tally = Tally::new(3, 1);
-    tally.record(0, &stages, &[out(false), out(true), out(false)]);
-    tally.record(0, &stages, &[out(true), out(true), out(true)]);
+    let once = |outcomes: Vec<StageOutcome>| ChainRun { first: outcomes.clone(), last: outcomes, retried: vec![] };
+    tally.record(0, &stages, &once(vec![out(false), out(true), out(false)]));
+    tally.record(0, &stages, &once(vec![out(true), out(true), out(true)]));
     assert_eq!(tally.attempts, [[2], [2], [2]]);
     assert_eq!(tally.successes, [[1], [2], [1]]);
     assert_eq!(tally.continued, [[1], [0], [0]]);
     assert_eq!(tally.clean_attempts, [[2], [1], [1]], "after a's failure, b and c are outside the paper's sample");
     assert_eq!(tally.clean_successes, [[1], [1], [1]]);
+}
+
+#[test]
+fn a_failed_stage_with_a_retry_sends_the_chain_back_at_most_its_times() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut never = loose_reach("c");
+    if let Skill::Reach(r) = &mut never.skill {
+        r.success_sq = [1e-12; 3];
+    }
+    let limits = StageLimits { horizon: 4, stop_on_success: true, deterministic: true };
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    let mut policies: ChainPolicies = (1..=3).map(|s| Some(random_policy(tmp.path(), s))).collect();
+    let stages = vec![loose_reach("a"), loose_reach("b"), StageConfig { retry: Some(Retry { from: "b".into(), times: 2 }), ..never }];
+    env.reset(3);
+    let mut steps = 0;
+    let run = run_chain(&mut env, &stages, &mut policies, 3, limits, &mut |_, _, _| steps += 1).unwrap();
+    assert_eq!(run.retried, [2, 2], "c failed three times and sent the chain back twice");
+    assert_eq!(steps, 1 + 3 * (1 + 4), "a once, then b (loose: 1 step) and c (4 steps) three times");
+    assert!(!run.passed(&stages, 3) && run.first.len() == 3 && run.last.len() == 3);
+    let mut tally = Tally::new(3, 1);
+    tally.record(0, &stages, &run);
+    assert_eq!((tally.attempts, tally.retried), (vec![vec![1], vec![1], vec![1]], vec![vec![0], vec![0], vec![2]]), "rates count the first pass");
+    let saved = ChainRun { last: vec![run.first[0], run.first[1], StageOutcome { success: true, ..run.first[2] }], ..run };
+    assert!(saved.passed(&stages, 3), "the last pass decides the chain");
+    let text = RunConfig::default().to_toml();
+    assert!(!text.contains("retry"), "the paper's chains do not retry and do not write the key");
+}
+
+#[test]
+fn a_retry_must_go_back_to_an_earlier_stage() {
+    let mut cfg = RunConfig::default();
+    for (from, times, ok) in [("reach", 1, true), ("turn", 1, false), ("pull", 1, false), ("nowhere", 1, false), ("reach", 0, false)] {
+        cfg.chains.door[2].retry = Some(Retry { from: from.into(), times });
+        let err = RunConfig::from_toml(&cfg.to_toml()).err().map(|e| e.to_string());
+        assert_eq!(err.is_none(), ok, "retry from {from} x{times}: {err:?}");
+        assert!(err.is_none_or(|e| e.contains("retry")));
+    }
 }

@@ -38,6 +38,21 @@ pub struct StageConfig {
     /// `recentre` to the same point). A physics blow-up still ends the chain.
     #[serde(default, skip_serializing_if = "is_false")]
     pub continue_on_failure: bool,
+    /// When this stage fails without a physics blow-up, the chain goes back to an earlier stage and runs on
+    /// from there in the state it is in (our extension; default none = the paper's chains). Meant for a
+    /// final put whose nut was dropped: the arm returns over it and grasps it again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retry: Option<Retry>,
+}
+
+/// Where a failed stage's chain goes back to, and how often per episode (`StageConfig::retry`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Retry {
+    /// The earlier stage the chain goes back to.
+    pub from: String,
+    /// At most this many returns per episode (>= 1).
+    pub times: usize,
 }
 
 fn is_false(b: &bool) -> bool {
@@ -58,7 +73,7 @@ const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
 
 fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
     let episodes = paper_budget(name, &skill);
-    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false }
+    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false, retry: None }
 }
 
 /// The paper's episode budget of each learned stage (section 5).

@@ -26,8 +26,7 @@ pub fn contact_names(env: &TaskEnv, filter: &str) -> Vec<String> {
 /// Runs `stages[..k]` from the env's current state; true if every one of them passed (the state then
 /// hands over to stage `k`).
 pub fn reaches_stage(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut ChainPolicies, k: usize, limits: StageLimits) -> bool {
-    let out = run_chain(env, stages, policies, k, limits, &mut |_, _, _| {}).expect("chain runs");
-    skillchain_pipeline::rollout::chain_passed(stages, &out, k)
+    run_chain(env, stages, policies, k, limits, &mut |_, _, _| {}).expect("chain runs").passed(stages, k)
 }
 
 /// Metres to whole millimetres, for printing.
