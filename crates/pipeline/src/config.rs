@@ -243,8 +243,10 @@ fn validate_chain(task: TaskKind, stages: &[StageConfig], env_cfg: &EnvConfig) -
         }
         s.skill.validate().map_err(|reason| invalid(&stage_key, reason))?;
         if let Some(r) = &s.retry {
-            if !stages[..i].iter().any(|o| o.name == r.from) || r.times == 0 {
-                return Err(invalid(stage_key, "retry: `from` must name an earlier stage and `times` be >= 1"));
+            let from = stages[..i].iter().position(|o| o.name == r.from);
+            let between = |name: &String| from.is_some_and(|f| stages[f + 1..i].iter().any(|o| &o.name == name));
+            if from.is_none() || r.times == 0 || !r.skip.iter().all(between) {
+                return Err(invalid(stage_key, "retry: `from` must name an earlier stage, `times` be >= 1 and `skip` name stages between the two"));
             }
         }
     }

@@ -159,7 +159,7 @@ impl ChainRun {
 
 /// Runs `stages[..end]` in order from the env's current state, stopping at the first stage that did not
 /// pass ([`passed`]), unless it may send the chain back to an earlier stage (`retry`), which then runs on
-/// from the state the failed stage left.
+/// from the state the failed stage left, leaving out the retry's `skip` stages.
 ///
 /// # Errors
 /// Simulation errors.
@@ -173,9 +173,15 @@ pub fn run_chain(
 ) -> Result<ChainRun, SimError> {
     let mut run = ChainRun { first: Vec::with_capacity(end), last: Vec::with_capacity(end), retried: Vec::new() };
     let mut retries_left: Vec<usize> = stages.iter().map(|s| s.retry.as_ref().map_or(0, |r| r.times)).collect();
-    let mut k = 0;
+    let (mut k, mut skip): (usize, &[String]) = (0, &[]);
     while k < end {
         let stage = &stages[k];
+        if skip.contains(&stage.name) {
+            run.last.truncate(k);
+            run.last.push(run.first[k]);
+            k += 1;
+            continue;
+        }
         let out = run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
         if run.first.len() == k {
             run.first.push(out);
@@ -187,10 +193,10 @@ pub fn run_chain(
             continue;
         }
         match retry_target(stages, k) {
-            Some(back) if !out.unstable && retries_left[k] > 0 => {
+            Some((back, skipped)) if !out.unstable && retries_left[k] > 0 => {
                 retries_left[k] -= 1;
                 run.retried.push(k);
-                k = back;
+                (k, skip) = (back, skipped);
             }
             _ => break,
         }
@@ -198,8 +204,9 @@ pub fn run_chain(
     Ok(run)
 }
 
-/// Index of the earlier stage a failed `stages[k]` sends the chain back to, if it has a retry.
-fn retry_target(stages: &[StageConfig], k: usize) -> Option<usize> {
-    let from = &stages[k].retry.as_ref()?.from;
-    stages[..k].iter().position(|s| &s.name == from)
+/// Index of the earlier stage a failed `stages[k]` sends the chain back to, and the stages the passes after
+/// that leave out, if it has a retry.
+fn retry_target(stages: &[StageConfig], k: usize) -> Option<(usize, &[String])> {
+    let retry = stages[k].retry.as_ref()?;
+    Some((stages[..k].iter().position(|s| s.name == retry.from)?, &retry.skip))
 }

@@ -161,7 +161,7 @@ fn a_failed_stage_with_a_retry_sends_the_chain_back_at_most_its_times() {
     let limits = StageLimits { horizon: 4, stop_on_success: true, deterministic: true };
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     let mut policies: ChainPolicies = (1..=3).map(|s| Some(random_policy(tmp.path(), s))).collect();
-    let stages = vec![loose_reach("a"), loose_reach("b"), StageConfig { retry: Some(Retry { from: "b".into(), times: 2 }), ..never }];
+    let stages = vec![loose_reach("a"), loose_reach("b"), StageConfig { retry: Some(Retry { from: "b".into(), times: 2, skip: vec![] }), ..never.clone() }];
     env.reset(3);
     let mut steps = 0;
     let run = run_chain(&mut env, &stages, &mut policies, 3, limits, &mut |_, _, _| steps += 1).unwrap();
@@ -173,6 +173,12 @@ fn a_failed_stage_with_a_retry_sends_the_chain_back_at_most_its_times() {
     assert_eq!((tally.attempts, tally.retried), (vec![vec![1], vec![1], vec![1]], vec![vec![0], vec![0], vec![2]]), "rates count the first pass");
     let saved = ChainRun { last: vec![run.first[0], run.first[1], StageOutcome { success: true, ..run.first[2] }], ..run };
     assert!(saved.passed(&stages, 3), "the last pass decides the chain");
+    let skipping = vec![loose_reach("a"), loose_reach("b"), StageConfig { retry: Some(Retry { from: "a".into(), times: 2, skip: vec!["b".into()] }), ..never }];
+    env.reset(3);
+    let mut ran = vec![];
+    let run = run_chain(&mut env, &skipping, &mut policies, 3, limits, &mut |_, k, t| ran.extend((t == 0).then_some(k))).unwrap();
+    assert_eq!(ran, [0, 1, 2, 0, 2, 0, 2], "the passes after a return leave b out");
+    assert_eq!(run.last[1], run.first[1], "b keeps its first outcome");
     let text = RunConfig::default().to_toml();
     assert!(!text.contains("retry"), "the paper's chains do not retry and do not write the key");
 }
@@ -180,8 +186,10 @@ fn a_failed_stage_with_a_retry_sends_the_chain_back_at_most_its_times() {
 #[test]
 fn a_retry_must_go_back_to_an_earlier_stage() {
     let mut cfg = RunConfig::default();
-    for (from, times, ok) in [("reach", 1, true), ("turn", 1, false), ("pull", 1, false), ("nowhere", 1, false), ("reach", 0, false)] {
-        cfg.chains.door[2].retry = Some(Retry { from: from.into(), times });
+    let cases = [("reach", 1, "", true), ("turn", 1, "", false), ("pull", 1, "", false), ("nowhere", 1, "", false), ("reach", 0, "", false), ("reach", 1, "grasp", true), ("reach", 1, "reach", false), ("reach", 1, "turn", false)];
+    for (from, times, skip, ok) in cases {
+        let skip = if skip.is_empty() { vec![] } else { vec![skip.to_string()] };
+        cfg.chains.door[2].retry = Some(Retry { from: from.into(), times, skip });
         let err = RunConfig::from_toml(&cfg.to_toml()).err().map(|e| e.to_string());
         assert_eq!(err.is_none(), ok, "retry from {from} x{times}: {err:?}");
         assert!(err.is_none_or(|e| e.contains("retry")));

@@ -53,6 +53,11 @@ pub struct Retry {
     pub from: String,
     /// At most this many returns per episode (>= 1).
     pub times: usize,
+    /// Stages between `from` and this one that the passes after a return leave out (they keep the outcome
+    /// of their first run, which let the chain on): e.g. a learned reach trained only on the reset's
+    /// objects, where a scripted descent that follows it serves a dropped nut better.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skip: Vec<String>,
 }
 
 fn is_false(b: &bool) -> bool {
