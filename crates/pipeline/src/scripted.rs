@@ -334,9 +334,6 @@ pub fn run_recentre(env: &mut TaskEnv, s: &RecentreSkill, hook: &mut dyn FnMut(&
     let goal = reach_point(s.target, &s.offset, &env.quantities()).ok_or_else(|| SimError::MissingName { kind: "recentre target", name: format!("{:?}", s.target) })?;
     let p = env.sim().grip_pos();
     let delta = [goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]];
-    if s.skip_within.is_some_and(|d| delta.iter().map(|v| v * v).sum::<f64>().sqrt() < d) {
-        return Ok(StageOutcome { success: true, steps: 0, unstable: false });
-    }
     let unstable = follow_line(env, delta, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
     Ok(motion_outcome(unstable, s.steps))
 }

@@ -5,7 +5,7 @@ use skillchain_sim::ik;
 use skillchain_tasks::skills::{reach_point, ReachTarget, RecentreSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
-const RECENTRE: RecentreSkill = RecentreSkill { target: ReachTarget::NutHandle, offset: [0.0, 0.0, 0.1], steps: 40, kp: 1000.0, kd: 40.0, skip_within: None };
+const RECENTRE: RecentreSkill = RecentreSkill { target: ReachTarget::NutHandle, offset: [0.0, 0.0, 0.1], steps: 40, kp: 1000.0, kd: 40.0 };
 
 #[test]
 fn recentre_brings_the_grip_site_over_the_handle_with_the_orientation_kept() {
@@ -22,20 +22,6 @@ fn recentre_brings_the_grip_site_over_the_handle_with_the_orientation_kept() {
     let turned = ik::rotation_error(&r0, &env.sim().grip_mat()).iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!(miss < 0.005, "grip site {miss} m from the point over the handle (started {start_miss} m away)");
     assert!(turned < 0.03, "the hand turned {turned} rad");
-}
-
-#[test]
-fn recentre_leaves_a_grip_site_within_skip_within_alone() {
-    let mut env = TaskEnv::new(TaskKind::NutSquare, EnvConfig::default()).unwrap();
-    env.reset(3);
-    let near = RecentreSkill { skip_within: Some(0.01), ..RECENTRE };
-    let out = run_recentre(&mut env, &near, &mut |_, _| {}).unwrap();
-    assert_eq!((out.success, out.steps), (true, RECENTRE.steps), "from the reset, far from the point, it moves");
-    let (q, grip) = (env.sim().arm_q(), env.sim().grip_pos());
-    let again = run_recentre(&mut env, &near, &mut |_, _| {}).unwrap();
-    assert_eq!((again.success, again.steps), (true, 0));
-    assert_eq!((env.sim().arm_q(), env.sim().grip_pos()), (q, grip), "no step taken");
-    assert!(Skill::Recentre(RecentreSkill { skip_within: Some(-0.01), ..RECENTRE }).validate().unwrap_err().contains("skip_within"));
 }
 
 #[test]

@@ -210,10 +210,6 @@ pub struct RecentreSkill {
     /// Joint stiffness (N m/rad) and damping (N m s/rad) of the tracking impedance.
     pub kp: f64,
     pub kd: f64,
-    /// A grip site already within this distance of the point is left alone (m; default none: always move).
-    /// Lets a descent onto the handle after a learned reach that may fail serve only that reach's misses.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub skip_within: Option<f64>,
 }
 
 impl RecentreSkill {
@@ -221,7 +217,6 @@ impl RecentreSkill {
     /// A message naming the offending field.
     pub fn validate(&self) -> Result<(), String> {
         motion_ok(self.steps, self.kp, self.kd)?;
-        ok(self.skip_within.is_none_or(|d| d.is_finite() && d > 0.0), "skip_within", "must be finite and > 0")?;
         ok(self.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
     }
 }
