@@ -5,12 +5,15 @@ use std::process::Command;
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
-/// "orient", "finish-reach", "finish-above", "realign", "recentre" and "put" the scripted stages (no policy
-/// file). Floors sit below what the 10 smoke episodes (seed 77, one evaluation per task) score and above
+/// "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle" and "put" the scripted
+/// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
+/// task) score and above
 /// what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 54.20 %). The door grasp and
+/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 68.30 %). The door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
-/// put fails without its levelling (smoke: 5 of 7 puts seated against 6 of 7).
+/// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
+/// also runs after failed assemblies and seats 6 of 10, and the square chain scores 0.7 (one of them saved
+/// by the put's retry; session 9's chain: 0.6).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.9),
     ("door", "grasp", 0.9),
@@ -37,8 +40,9 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-square", "realign", 1.0),
     ("nut-square", "recentre", 1.0),
     ("nut-square", "reach-handle", 0.7),
-    ("nut-square", "put", 0.8),
-    ("nut-square", "chain", 0.4),
+    ("nut-square", "finish-handle", 1.0),
+    ("nut-square", "put", 0.5),
+    ("nut-square", "chain", 0.7),
 ];
 
 /// The smoke evaluation's JSON report for one task's shipped policies.
@@ -57,7 +61,7 @@ fn shipped_policies_load_and_score_above_a_floor() {
     let mut reports: Vec<(&str, serde_json::Value)> = Vec::new();
     for &(task, stage, floor) in FLOORS {
         let dir = root.join(task);
-        let learned = !["chain", "grasp", "orient", "finish-reach", "finish-above", "realign", "recentre", "put"].contains(&stage);
+        let learned = !["chain", "grasp", "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         if !reports.iter().any(|(t, _)| *t == task) {
             reports.push((task, smoke_report(&dir, task)));
