@@ -7,9 +7,9 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
 /// "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle" and "put" the scripted
 /// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
-/// task) score and above
-/// what they scored before the scripted corrections they guard (RESULTS.md has the full 4 x 500
-/// evaluations: door chain 100 %, stack 98.65 %, nut-round 93.20 %, nut-square 68.30 %). The door grasp and
+/// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
+/// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 93.20 %, nut-square 68.30 %). The
+/// door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
 /// also runs after failed assemblies and seats 6 of 10, and the square chain scores 0.7 (one of them saved
@@ -20,6 +20,7 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "pull", 0.9),
     ("door", "chain", 0.9),
     ("stack", "reach-above", 0.9),
+    ("stack", "finish-above", 1.0),
     ("stack", "orient", 1.0),
     ("stack", "finish-reach", 1.0),
     ("stack", "reach", 0.9),
