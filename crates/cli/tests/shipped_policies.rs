@@ -8,7 +8,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle" and "put" the scripted
 /// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
 /// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
-/// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 93.20 %, nut-square 68.30 %). The
+/// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 95.55 %, nut-square 68.30 %). The
 /// door grasp and
 /// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
@@ -33,6 +33,7 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "realign", 1.0),
     ("nut-round", "recentre", 1.0),
     ("nut-round", "reach-handle", 0.9),
+    ("nut-round", "finish-handle", 1.0),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "put", 0.9),
     ("nut-round", "chain", 0.8),
