@@ -154,23 +154,15 @@ pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: (f64, 
     })
 }
 
-/// The held object's axis (world frame) that levelling brings vertical, pointing up: the nut's own z axis
-/// or its reverse (the rings are symmetric top to bottom, and one that has swung over in the grasp is
-/// levelled upside down rather than turned through more than a right angle); for cube A whichever face
-/// normal points most nearly up (a cube sits flat on any face, and one turned in the grasp need not be
-/// turned back).
+/// The held object's axis (world frame) that levelling brings vertical: the nut's own z axis; for cube A
+/// whichever face normal points most nearly up (a cube sits flat on any face, and one turned in the grasp
+/// need not be turned back).
 fn upright_axis(objects: &Objects, object_mat: &[f64; 9]) -> [f64; 3] {
     let column = |i: usize| [object_mat[i], object_mat[3 + i], object_mat[6 + i]];
-    let best = match objects {
-        Objects::Stack { .. } => (0..3).max_by(|&a, &b| column(a)[2].abs().total_cmp(&column(b)[2].abs())).unwrap_or(2),
-        _ => 2,
-    };
+    let Objects::Stack { .. } = objects else { return column(2) };
+    let best = (0..3).max_by(|&a, &b| column(a)[2].abs().total_cmp(&column(b)[2].abs())).unwrap_or(2);
     let axis = column(best);
-    if axis[2] < 0.0 {
-        axis.map(|v| -v)
-    } else {
-        axis
-    }
+    if axis[2] < 0.0 { axis.map(|v| -v) } else { axis }
 }
 
 /// The object a put places (the nut, or cube A) and where it goes (the peg's centre, cube B's); `None`

@@ -71,24 +71,15 @@ fn lowering_without_stiffness_is_refused_by_validation() {
 /// about the cube's centre, and how far it moved on its arc; with `level_min_pivot`, cubes tilted no more
 /// than that beyond the hand are held instead.
 fn level_tilted_cube(tilt: f64, expected: f64, level_min_pivot: Option<f64>) -> (f64, f64, f64) {
-    level_tilted(TaskKind::Stack, tilt, expected, level_min_pivot)
-}
-
-/// As `level_tilted_cube`, for the held object of `task` (cube A, or the nut).
-fn level_tilted(task: TaskKind, tilt: f64, expected: f64, level_min_pivot: Option<f64>) -> (f64, f64, f64) {
     let steps = 30;
     let put = PutSkill { level_steps: steps, level_min_pivot, lower_kp: 1000.0, lower_kd: 40.0, hold_kp: 1000.0, hold_kd: 10.0, open_steps: 0, ..stack_put() };
-    let mut env = TaskEnv::new(task, EnvConfig::default()).unwrap();
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     env.reset(3);
-    let qpos = match env.objects().clone() {
-        ObjectHandles::Stack(h) => h.cube_a.qpos,
-        ObjectHandles::Nut(h) => h.nut.qpos,
-        ObjectHandles::Door(_) => panic!("no held object in the door scene"),
-    };
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
     let (p0, r0) = (env.sim().grip_pos(), env.sim().grip_mat());
     let centre = [p0[0], p0[1], p0[2] - 0.1];
     let quat = [(tilt / 2.0).cos(), (tilt / 2.0).sin(), 0.0, 0.0];
-    env.sim_mut().data_mut().qpos_mut()[qpos..qpos + 7].copy_from_slice(&[centre[0], centre[1], centre[2], quat[0], quat[1], quat[2], quat[3]]);
+    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[centre[0], centre[1], centre[2], quat[0], quat[1], quat[2], quat[3]]);
     env.sim_mut().forward();
     let out = run_put(&mut env, &put, &mut |_, _| {}).unwrap();
     assert_eq!(out.steps, steps);
@@ -118,17 +109,6 @@ fn levelling_a_cube_brings_its_most_upright_face_normal_vertical() {
     let (miss, angle_miss, _) = level_tilted_cube(std::f64::consts::FRAC_PI_2 + 0.2, -0.2, None);
     assert!(miss < 0.005, "grip site {miss} m from its goal");
     assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
-}
-
-#[test]
-fn levelling_turns_a_nut_that_swung_over_in_the_grasp_upside_down() {
-    // Tilted pi - 0.3 rad about x, the nut's reversed axis is 0.3 rad from vertical: the symmetric ring is
-    // levelled upside down by +0.3 rad, not turned through 2.84 rad.
-    let (miss, angle_miss, _) = level_tilted(TaskKind::NutSquare, std::f64::consts::PI - 0.3, 0.3, None);
-    assert!(miss < 0.005, "grip site {miss} m from its goal");
-    assert!(angle_miss < 0.03, "orientation {angle_miss} rad from its goal");
-    let (miss, angle_miss, _) = level_tilted(TaskKind::NutSquare, 0.3, -0.3, None);
-    assert!(miss < 0.005 && angle_miss < 0.03, "a nut tilted 0.3 rad is levelled the right way up: {miss} m, {angle_miss} rad");
 }
 
 #[test]
