@@ -1,5 +1,6 @@
 //! Diagnostic: run a chain whose stages may send it back (`retry`) and, for every episode that retried,
-//! print where the object was when the retry began and which stage failed on the last pass.
+//! print where the object was when the retry began (and its tilt when the first put began) and which stage
+//! failed on the last pass.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_retry -- <policies-dir> <config.toml> <task> <episodes>
 use skillchain_pipeline::eval::eval_seed;
 use skillchain_pipeline::rollout::{run_chain, StageLimits};
@@ -24,8 +25,13 @@ fn main() {
     let mut failed_last = vec![0usize; stages.len()];
     for e in 0..episodes {
         env.reset(eval_seed(2024, 0, e));
-        let (mut previous, mut at_retry, mut retrying) = (0usize, None, None::<usize>);
+        let (mut previous, mut at_retry, mut retrying, mut at_put) = (0usize, None, None::<usize>, None);
         let run = run_chain(&mut env, stages, &mut policies, stages.len(), limits, &mut |en, k, _| {
+            if k == previous + 1 && retrying.is_none() && stages[k].name == "put" {
+                let q = en.quantities();
+                let Objects::Nut { nut, .. } = &q.objects else { return };
+                at_put = Some((up_axis_cosine(&nut.quat).clamp(-1.0, 1.0).acos(), q.grasping));
+            }
             if k < previous && at_retry.is_none() {
                 let q = en.quantities();
                 let Objects::Nut { nut, peg_pos, .. } = &q.objects else { return };
@@ -51,7 +57,8 @@ fn main() {
         failed_last[failed] += usize::from(!run.passed(stages, stages.len()));
         let (off, tilt, held) = at_retry.unwrap_or(([0.0; 3], 0.0, false));
         let last: Vec<String> = run.last.iter().zip(stages).map(|(o, s)| format!("{}:{}", s.name, u8::from(o.success))).collect();
-        println!("episode {e}: nut - peg {off:?} mm, tilt {tilt:.2} rad, held {held}; last pass {}", last.join(" "));
+        let (put_tilt, put_held) = at_put.unwrap_or((0.0, false));
+        println!("episode {e}: after the first put: nut - peg {off:?} mm, tilt {tilt:.2} rad, held {held}; when it began: tilt {put_tilt:.2} rad, held {put_held}; last pass {}", last.join(" "));
     }
     for (s, n) in stages.iter().zip(&failed_last).filter(|(_, &n)| n > 0) {
         println!("retried chains that failed last at {}: {n}", s.name);
