@@ -6,7 +6,8 @@
 //! reached it (so its start states are exactly those produced by successful earlier stages, as in the
 //! paper's Remark 1), and the chain's rate is the fraction of episodes in which every stage succeeded (or,
 //! for a stage with `continue_on_failure`, failed and handed over: `rollout::passed`; the report counts
-//! those per stage).
+//! those per stage). With a stage's `retry`, stage rates count each stage's first run and the chain its
+//! last pass; the report counts the returns per stage and the chains they saved per trial.
 use crate::config::RunConfig;
 use crate::rollout::{passed, run_chain, ChainRun, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
