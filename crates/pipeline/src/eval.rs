@@ -156,9 +156,9 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
             let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |_, _, _| {})?;
             tally.record(trial, stages, &run);
             unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));
-            let passed = n == stages.len() && run.passed(stages, n);
-            chain[trial] += u64::from(passed);
-            saved[trial] += u64::from(passed && !run.retried.is_empty());
+            let chain_ok = n == stages.len() && run.passed(stages, n);
+            chain[trial] += u64::from(chain_ok);
+            saved[trial] += u64::from(chain_ok && !run.retried.is_empty());
             progress(trial * req.episodes + e + 1);
         }
     }
@@ -185,6 +185,11 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
         saved_by_retry: saved,
         unstable_episodes: unstable,
     })
+}
+
+/// Per-trial counts as "a / b / c".
+fn per_trial(counts: &[u64]) -> String {
+    counts.iter().map(u64::to_string).collect::<Vec<_>>().join(" / ")
 }
 
 /// "learned" or "scripted".
@@ -222,11 +227,9 @@ impl EvalReport {
         }
         out.push_str(&row("full chain", "", &self.chain.trials, self.chain.mean));
         for s in self.stages.iter().filter(|s| s.continued.iter().any(|&c| c > 0)) {
-            let per_trial: Vec<String> = s.continued.iter().map(u64::to_string).collect();
-            out.push_str(&format!("{}: failures the chain went on past (continue_on_failure), per trial: {}\n", s.name, per_trial.join(" / ")));
+            out.push_str(&format!("{}: failures the chain went on past (continue_on_failure), per trial: {}\n", s.name, per_trial(&s.continued)));
         }
         for s in self.stages.iter().filter(|s| s.retried.iter().any(|&c| c > 0)) {
-            let per_trial = |v: &[u64]| v.iter().map(u64::to_string).collect::<Vec<_>>().join(" / ");
             out.push_str(&format!("{}: failures that sent the chain back (retry), per trial: {}; chains passed after a retry: {}\n", s.name, per_trial(&s.retried), per_trial(&self.saved_by_retry)));
         }
         for s in self.stages.iter().filter(|s| s.trained && s.after_successes.trials != s.trials) {

@@ -176,13 +176,8 @@ pub fn run_chain(
     let (mut k, mut skip): (usize, &[String]) = (0, &[]);
     while k < end {
         let stage = &stages[k];
-        if skip.contains(&stage.name) {
-            run.last.truncate(k);
-            run.last.push(run.first[k]);
-            k += 1;
-            continue;
-        }
-        let out = run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))?;
+        // A skipped stage keeps its first outcome, which passed: the chain got past it to the retry.
+        let out = if skip.contains(&stage.name) { run.first[k] } else { run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))? };
         if run.first.len() == k {
             run.first.push(out);
         }

@@ -40,7 +40,7 @@ pub struct StageConfig {
     pub continue_on_failure: bool,
     /// When this stage fails without a physics blow-up, the chain goes back to an earlier stage and runs on
     /// from there in the state it is in (our extension; default none = the paper's chains). Meant for a
-    /// final put whose nut was dropped: the arm returns over it and grasps it again.
+    /// failed grasp or put: the arm returns over the (dropped) object and grasps it again.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub retry: Option<Retry>,
 }
