@@ -34,6 +34,11 @@ pub struct TrainingConfig {
     /// How far below the table top an object may be and still count as on it, m (default 0.05: more than
     /// any contact penetration, less than any fall).
     pub off_table_slack: f64,
+    /// End an episode of a closed-gripper stage that started holding its object once the object has not
+    /// been grasped (both pads touching it) for this many consecutive steps: a true termination carrying
+    /// `object_lost_penalty`, so that dropping the nut costs the assembly at once instead of only through
+    /// the distance cost that follows (our extension; default 0 = off, the paper's episodes).
+    pub end_after_grasp_lost_steps: usize,
     /// Start states kept per stage (default 200).
     pub start_pool_size: usize,
     /// Fresh attempts allowed per requested start state before giving up (default 20).
@@ -85,6 +90,7 @@ impl Default for TrainingConfig {
             end_when_object_off_table: true,
             object_lost_penalty: -10.0,
             off_table_slack: 0.05,
+            end_after_grasp_lost_steps: 0,
             start_pool_size: 200,
             start_pool_max_attempts_per_state: 20,
             start_pool_refresh_episodes: 0,

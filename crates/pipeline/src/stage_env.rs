@@ -8,7 +8,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use skillchain_rl::{Env, StepResult};
 use skillchain_sim::SimError;
-use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{energy_reward, evaluate};
 use skillchain_tasks::TaskEnv;
 
@@ -19,7 +19,8 @@ pub struct EpisodeFacts {
     pub success: bool,
     /// The episode was cut by a physics blow-up.
     pub unstable: bool,
-    /// The episode was cut because an object left the table.
+    /// The episode was cut because an object left the table (or, with `end_after_grasp_lost_steps`, the
+    /// grasp).
     pub object_lost: bool,
 }
 
@@ -35,6 +36,11 @@ pub struct StageEnv {
     end_when_object_off_table: bool,
     object_lost_penalty: f64,
     off_table_slack: f64,
+    grasp_lost_limit: usize,
+    /// The episode started with the object grasped (only then can it lose the grasp).
+    started_grasped: bool,
+    /// Consecutive steps without the grasp.
+    ungrasped_steps: usize,
     t: usize,
     obs: Vec<f32>,
     action: Vec<f64>,
@@ -53,7 +59,8 @@ impl StageEnv {
             env, stage, pool, horizon: training.horizon, terminate_on_success: training.terminate_on_success,
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
             end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
-            off_table_slack: training.off_table_slack, t: 0, obs, action: vec![0.0; 8],
+            off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,
+            started_grasped: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
         }
     }
@@ -71,6 +78,16 @@ impl StageEnv {
     /// Mutable access to the wrapped environment (to build pools with it between episodes).
     pub fn task_env_mut(&mut self) -> &mut TaskEnv {
         &mut self.env
+    }
+
+    /// Counts steps without the grasp; true once `end_after_grasp_lost_steps` in a row have passed in a
+    /// closed-gripper stage that started holding its object.
+    fn grasp_lost(&mut self, grasping: bool) -> bool {
+        if self.grasp_lost_limit == 0 || self.stage.gripper != GripperMode::Closed || !self.started_grasped {
+            return false;
+        }
+        self.ungrasped_steps = if grasping { 0 } else { self.ungrasped_steps + 1 };
+        self.ungrasped_steps >= self.grasp_lost_limit
     }
 
     fn end_episode(&mut self) {
@@ -101,6 +118,8 @@ impl Env for StageEnv {
         self.t = 0;
         self.current = EpisodeFacts::default();
         let q = self.env.quantities();
+        self.started_grasped = q.grasping;
+        self.ungrasped_steps = 0;
         self.env.observe_into(&q, &mut self.obs);
         Ok(self.obs.clone())
     }
@@ -126,7 +145,7 @@ impl Env for StageEnv {
         let q = self.env.quantities();
         let (task_reward, success) = evaluate(&self.stage.skill, &q).expect("skill validated against the scene");
         let bonus = if success && !self.current.success { self.success_bonus } else { 0.0 };
-        let lost = self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack);
+        let lost = (self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack)) || self.grasp_lost(q.grasping);
         let penalty = if lost { self.object_lost_penalty } else { 0.0 };
         let reward = task_reward + energy_reward(self.energy_weight, &q) + bonus + penalty;
         self.env.observe_into(&q, &mut self.obs);

@@ -10,7 +10,7 @@ use crate::selection::Selection;
 use crate::start_states::{build_pool, PoolError, PoolSpec, StartPool};
 use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
-use skillchain_rl::{CheckpointError, Env, SacError, TrainError, Trainer};
+use skillchain_rl::{CheckpointError, Env, Policy, SacError, TrainError, Trainer};
 use skillchain_sim::SimError;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
@@ -26,11 +26,29 @@ pub struct TrainRequest<'a> {
     pub run_dir: &'a Path,
     /// Episode budget of this stage.
     pub episodes: usize,
+    /// Environment-step budget of this stage (training stops at the first episode end past it), if any.
+    pub max_env_steps: Option<u64>,
     /// Master seed of the run.
     pub seed: u64,
     /// Continue from the stage's checkpoint if there is one.
     pub resume: bool,
+    /// A policies directory whose actor for this stage (`<dir>/<stage>/policy.safetensors`) starts the
+    /// training, with fresh critics (see `sac.actor_warmup_updates`). Ignored when resuming from a checkpoint.
+    pub warm_start: Option<&'a Path>,
 }
+
+/// Where a warm-started stage's actor came from, also written as `warm_start.json` in the stage directory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WarmStart {
+    /// The policies directory given to `train --warm-start`.
+    pub from: String,
+    /// Environment steps the source stage was trained for (its `summary.json`), if recorded: the stage's
+    /// total budget is this plus [`StageSummary::env_steps`].
+    pub env_steps: Option<u64>,
+}
+
+/// File recording a stage's [`WarmStart`].
+const WARM_START_FILE: &str = "warm_start.json";
 
 /// Outcome of a stage's training, also written as `summary.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -55,6 +73,9 @@ pub struct StageSummary {
     /// The actor shipped when `training.select_every_episodes` is on (absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub selected: Option<crate::selection::SelectionRecord>,
+    /// The trained actor this stage started from (`train --warm-start`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warm_start: Option<WarmStart>,
 }
 
 /// Training failures.
@@ -160,18 +181,26 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         tracing::info!(stage = %stage.name, episodes = trainer.episodes(), "resumed from checkpoint");
         (trainer, rows)
     } else {
-        (Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?, Vec::new())
+        let mut trainer = Trainer::new(req.task.obs_dim(), senv.action_dim(), &req.cfg.sac, seed)?;
+        match req.warm_start {
+            Some(from) => warm_start(&mut trainer, from, &dir, &stage.name)?,
+            // A fresh stage: a record left by an earlier warm-started run in this directory no longer applies.
+            None => remove_if_present(&dir.join(WARM_START_FILE))?,
+        }
+        (trainer, Vec::new())
     };
     let mut selection = Selection::build(req, &dir, seed)?;
-    if let Some(sel) = selection.as_mut().filter(|s| s.best.is_none() && trainer.episodes() > 0) {
-        // A run resumed into selection: the actor it starts from is a candidate too.
+    if let Some(sel) = selection.as_mut().filter(|s| s.best.is_none() && (trainer.episodes() > 0 || trainer.is_warm_started())) {
+        // A run resumed or warm-started into selection: the actor it starts from is a candidate too.
         sel.consider(&trainer, &dir)?;
     }
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
     let clock = Instant::now();
     let mut steps_to_bar = rows.iter().find(|r| r.success_rate >= t.early_stop_success).map(|r| r.env_steps);
-    while (trainer.episodes() as usize) < req.episodes && steps_to_bar.is_none() {
+    let max_steps = req.max_env_steps.unwrap_or(u64::MAX);
+    let over_step_budget = |t: &Trainer| t.env_steps() >= max_steps && t.at_episode_boundary();
+    while (trainer.episodes() as usize) < req.episodes && !over_step_budget(&trainer) && steps_to_bar.is_none() {
         let Some(summary) = trainer.step(&mut senv)? else { continue };
         let facts = senv.last_episode;
         stats.push(summary.episode_return, facts.success);
@@ -212,9 +241,30 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         start_pool_attempts: pool_attempts,
         unstable_episodes: senv.unstable_episodes,
         selected: selection.and_then(|s| s.best),
+        warm_start: std::fs::read(dir.join(WARM_START_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok()),
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)
+}
+
+/// Copies the actor of stage `stage` under the policies directory `from` into `trainer` and records where it
+/// came from in `dir`.
+fn warm_start(trainer: &mut Trainer, from: &Path, dir: &Path, stage: &str) -> Result<(), TrainStageError> {
+    let source = stage_dir(from, stage);
+    let policy = Policy::load(&source.join(POLICY_FILE), 0)?;
+    trainer.warm_start(&policy)?;
+    let env_steps = std::fs::read(source.join("summary.json")).ok().and_then(|b| serde_json::from_slice::<StageSummary>(&b).ok()).map(|s| s.env_steps);
+    let record = WarmStart { from: from.display().to_string(), env_steps };
+    tracing::info!(stage, from = %record.from, source_env_steps = ?env_steps, "actor warm-started from a trained policy");
+    write_atomic(&dir.join(WARM_START_FILE), serde_json::to_string_pretty(&record).expect("json").as_bytes())?;
+    Ok(())
+}
+
+fn remove_if_present(path: &Path) -> Result<(), TrainStageError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(StoreError::Io { path: path.to_path_buf(), source: e }.into()),
+        _ => Ok(()),
+    }
 }
 
 /// When resuming, a stage with a readable `summary.json` and a policy but no checkpoint (a copied or shipped

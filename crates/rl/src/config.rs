@@ -56,6 +56,15 @@ pub struct SacConfig {
     pub updates_per_step: usize,
     /// Actor and α are updated every `policy_delay` critic updates. Default 1 (every update).
     pub policy_delay: usize,
+    /// Critic-only updates at the start of training: the actor and α are first updated once this many
+    /// updates are done. Meant for an actor warm-started from a trained policy ([`crate::Trainer::warm_start`]),
+    /// which an untrained critic would otherwise pull away from what it does well. Default 0.
+    pub actor_warmup_updates: u64,
+    /// Weight λ of an added actor-loss term λ·mean over the batch of ‖μ(s) − μ₀(s)‖², μ the actor's pre-tanh
+    /// action mean and μ₀ that of the actor a warm start began from (a behaviour-cloning anchor in the
+    /// manner of TD3+BC), so that fine-tuning with fresh critics improves on the trained actor instead of
+    /// drifting away from it. No effect without a warm start. Default 0.
+    pub anchor_weight: f64,
     /// Run the two critics' forward/backward passes on two threads (`std::thread::scope`). Results are
     /// bit-identical to the sequential path; worth it only when a second core is free. Default false.
     pub parallel_critics: bool,
@@ -86,6 +95,8 @@ impl Default for SacConfig {
             learning_starts: 5000,
             updates_per_step: 1,
             policy_delay: 1,
+            actor_warmup_updates: 0,
+            anchor_weight: 0.0,
             parallel_critics: false,
             entropy: EntropyCoef::default(),
             log_std_min: -5.0,
@@ -140,6 +151,9 @@ impl SacConfig {
         if !(self.adam_beta2 >= 0.0 && self.adam_beta2 < 1.0) {
             return Err(ConfigError::OutOfRange { field: "adam_beta2", value: self.adam_beta2, expected: "[0, 1)" });
         }
+        if !(self.anchor_weight.is_finite() && self.anchor_weight >= 0.0) {
+            return Err(ConfigError::OutOfRange { field: "anchor_weight", value: self.anchor_weight, expected: "finite and >= 0" });
+        }
         if !(self.adam_eps.is_finite() && self.adam_eps > 0.0) {
             return Err(ConfigError::OutOfRange { field: "adam_eps", value: self.adam_eps, expected: "finite and > 0" });
         }
@@ -192,6 +206,7 @@ mod tests {
         assert_eq!(field(SacConfig { gamma: 1.0, ..base.clone() }), "gamma");
         assert_eq!(field(SacConfig { actor_lr: -1.0, ..base.clone() }), "actor_lr");
         assert_eq!(field(SacConfig { critic_lr: 0.0, ..base.clone() }), "critic_lr");
+        assert_eq!(field(SacConfig { anchor_weight: -1.0, ..base.clone() }), "anchor_weight");
         assert_eq!(field(SacConfig { entropy: EntropyCoef::Auto { initial_alpha: 1.0, target_entropy: None, lr: 0.0 }, ..base.clone() }), "entropy.lr");
         assert_eq!(SacConfig { hidden: vec![], ..base.clone() }.validate(), Err(ConfigError::EmptyHidden));
         assert_eq!(SacConfig { buffer_size: 10, ..base.clone() }.validate(), Err(ConfigError::BufferSmallerThanBatch { buffer_size: 10, batch: 256 }));

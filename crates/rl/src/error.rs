@@ -62,6 +62,16 @@ pub enum SacError {
         /// Actual value.
         got: usize,
     },
+    /// A warm-start policy's architecture differs from the agent's.
+    #[error("warm-start policy {what} is {found}, the agent's is {expected}")]
+    WarmStartMismatch {
+        /// Which property mismatched (`obs_dim`, `act_dim`, `hidden`, `log_std bounds`).
+        what: &'static str,
+        /// The policy's value.
+        found: String,
+        /// The agent's value.
+        expected: String,
+    },
 }
 
 /// Errors of the training loop, generic over the environment's error.

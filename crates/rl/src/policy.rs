@@ -120,6 +120,11 @@ impl Policy {
     pub fn meta(&self) -> &PolicyMeta {
         &self.meta
     }
+
+    /// Flat actor parameters (layout in [`crate::mlp`]).
+    pub fn actor_params(&self) -> &[f32] {
+        &self.actor.params
+    }
 }
 
 impl Sac {

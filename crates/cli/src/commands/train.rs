@@ -27,9 +27,16 @@ pub struct TrainArgs {
     /// Episode budget per stage (default: each stage's configured budget, the paper's).
     #[arg(long)]
     pub episodes: Option<usize>,
+    /// Environment-step budget per stage: training stops at the first episode end past it.
+    #[arg(long)]
+    pub max_steps: Option<u64>,
     /// Continue each stage from its checkpoint in the run directory.
     #[arg(long)]
     pub resume: bool,
+    /// Start the stage from the actor of a trained one: a policies directory such as policies/<task>
+    /// (critics fresh; keep the actor fixed for the first `sac.actor_warmup_updates` updates).
+    #[arg(long, requires = "stage", value_name = "POLICIES_DIR")]
+    pub warm_start: Option<PathBuf>,
 }
 
 /// Trains the requested stages.
@@ -55,7 +62,7 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         let Some(episodes) = args.episodes.or(stage.episodes) else {
             bail!("stage '{}' has no episode budget: set `episodes` for it in the config or pass --episodes", stage.name);
         };
-        let req = TrainRequest { task: args.task, stage_index: i, cfg: &cfg, run_dir: &out, episodes, seed: args.seed, resume: args.resume };
+        let req = TrainRequest { task: args.task, stage_index: i, cfg: &cfg, run_dir: &out, episodes, max_env_steps: args.max_steps, seed: args.seed, resume: args.resume, warm_start: args.warm_start.as_deref() };
         let bar = progress_bar(episodes as u64, &stage.name);
         let summary = train_stage(&req, &mut |log, stats| {
             bar.set_position(log.episode + 1);

@@ -61,6 +61,12 @@ pub struct CheckpointMeta {
     /// Whether the trainer had update statistics (stored bit-exactly in tensor `stats.trainer`, as
     /// JSON cannot hold non-finite losses; the agent's own are in `stats.agent`).
     pub has_last_update: bool,
+    /// The actor was warm-started from a trained policy (absent in older checkpoints: false).
+    #[serde(default)]
+    pub warm_started: bool,
+    /// The agent holds an anchor actor (tensor `anchor`; absent in older checkpoints: false).
+    #[serde(default)]
+    pub has_anchor: bool,
 }
 
 /// Bytes of serialised [`UpdateStats`]: six f32 values and one flag byte.
@@ -142,6 +148,7 @@ impl Trainer {
             t.restore_buffer(&reader, b, &path)?;
         }
         t.counters = meta.counters;
+        t.warm_started = meta.warm_started;
         t.last_update = if meta.has_last_update { Some(read_stats(&reader, "stats.trainer")?) } else { None };
         Ok(t)
     }
@@ -181,6 +188,8 @@ impl Trainer {
             alpha_adam_step: s.alpha_adam.as_ref().map(|a| a.t),
             buffer: include_buffer.then_some(BufferMeta { len: self.buffer.len, next: self.buffer.next }),
             has_last_update: self.last_update.is_some(),
+            warm_started: self.warm_started,
+            has_anchor: s.anchor.is_some(),
         }
     }
 
@@ -197,6 +206,9 @@ impl Trainer {
             set.net(&format!("target{i}"), c.net.shape(), &s.targets[i].params);
             set.net(&format!("adam_m.critic{i}"), c.net.shape(), &c.adam.m);
             set.net(&format!("adam_v.critic{i}"), c.net.shape(), &c.adam.v);
+        }
+        if let Some(anchor) = &s.anchor {
+            set.net("anchor", a_shape, &anchor.params);
         }
         set.f32("log_alpha", vec![1], std::slice::from_ref(&s.log_alpha));
         set.u8("stats.agent", &stats_bytes(&s.last_stats));
@@ -217,6 +229,11 @@ impl Trainer {
         r.net_into("adam_m.actor", &a_shape, &mut s.actor.adam.m)?;
         r.net_into("adam_v.actor", &a_shape, &mut s.actor.adam.v)?;
         s.actor.adam.t = meta.adam_steps[0];
+        if meta.has_anchor {
+            let mut anchor = s.actor.net.clone();
+            r.net_into("anchor", &a_shape, &mut anchor.params)?;
+            s.anchor = Some(anchor);
+        }
         for i in 0..2 {
             let c = &mut s.critics[i];
             let shape = c.net.shape().clone();

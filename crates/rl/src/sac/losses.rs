@@ -142,7 +142,26 @@ impl Sac {
         w.d_logp.fill(alpha * inv_n);
         let (head, d_head) = w.actor_b.output_and_d_output();
         w.sample_b.backward(head, &w.d_act, &w.d_logp, self.bounds, d_head);
+        if let Some(anchor) = self.anchor.as_ref().filter(|_| self.cfg.anchor_weight > 0.0) {
+            anchor.forward(&batch.obs, &mut w.anchor_b);
+            loss += add_anchor_term(self.cfg.anchor_weight as f32 * inv_n, a, w.anchor_b.output(), head, d_head);
+        }
         self.actor.net.backward(&batch.obs, &mut w.actor_b, Some(&mut self.actor.grads), None);
         (loss, log_pi_mean)
     }
+}
+
+/// Adds `weight · Σ (μ − μ₀)²` over the rows' pre-tanh action means (the first `act` columns of each
+/// `2·act` head row) to the actor loss: its gradient into `d_head`, its value returned.
+fn add_anchor_term(weight: f32, act: usize, anchor_head: &[f32], head: &[f32], d_head: &mut [f32]) -> f32 {
+    let mut loss = 0.0f32;
+    let rows = head.chunks_exact(2 * act).zip(anchor_head.chunks_exact(2 * act)).zip(d_head.chunks_exact_mut(2 * act));
+    for ((h, h0), dh) in rows {
+        for j in 0..act {
+            let diff = h[j] - h0[j];
+            loss += weight * diff * diff;
+            dh[j] += 2.0 * weight * diff;
+        }
+    }
+    loss
 }

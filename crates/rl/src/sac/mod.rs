@@ -66,6 +66,8 @@ pub(crate) struct Workspace {
     pub sub_d_act: [Vec<f32>; 2],
     /// ∂L/∂log π per row.
     pub d_logp: Vec<f32>,
+    /// Activations of the anchor actor on the batch (see `SacConfig::anchor_weight`).
+    pub anchor_b: MlpCache,
 }
 
 /// A trainable network: parameters, gradient buffer, optimiser.
@@ -98,6 +100,8 @@ pub struct Sac {
     pub(crate) actor: Trainable,
     pub(crate) critics: [Trainable; 2],
     pub(crate) targets: [Mlp; 2],
+    /// The actor the run was warm-started from, which `anchor_weight` keeps the actor's means near.
+    pub(crate) anchor: Option<Mlp>,
     pub(crate) log_alpha: f32,
     /// Adam state of log α (`None` for a fixed α).
     pub(crate) alpha_adam: Option<Adam>,
@@ -132,6 +136,7 @@ impl Workspace {
             sub_sa: [zeros(b * (obs_dim + act_dim)), zeros(b * (obs_dim + act_dim))],
             sub_d_act: [zeros(b * act_dim), zeros(b * act_dim)],
             d_logp: zeros(b),
+            anchor_b: MlpCache::new(actor, b),
         }
     }
 }
@@ -171,6 +176,7 @@ impl Sac {
             actor,
             critics: [Trainable::new(c0, critic_hp), Trainable::new(c1, critic_hp)],
             targets,
+            anchor: None,
             log_alpha,
             alpha_adam,
             update_rng: stream(seed, Stream::Update),
@@ -199,8 +205,8 @@ impl Sac {
         w.act_1.act(&self.actor.net, self.bounds, &mut self.act_rng, obs, deterministic, out);
     }
 
-    /// One SAC gradient update on `batch`: critics, then (every `policy_delay` updates) actor and α,
-    /// then Polyak averaging of the targets. α in all losses is its value at the start of the update.
+    /// One SAC gradient update on `batch`: critics, then (every `policy_delay` updates, once
+    /// `actor_warmup_updates` are done) actor and α, then Polyak averaging of the targets. α in all losses is its value at the start of the update.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         self.check_batch(batch)?;
         fill_normal(&mut self.update_rng, &mut self.work.eps_next);
@@ -210,7 +216,8 @@ impl Sac {
         let (critic_loss, q_mean) = self.critic_grads(batch);
         self.critic_steps();
         let mut stats = UpdateStats { critic_loss, q_mean, alpha, actor_updated: false, ..self.last_stats };
-        if self.updates.checked_rem(self.cfg.policy_delay as u64) == Some(0) {
+        let actor_due = self.updates >= self.cfg.actor_warmup_updates && self.updates.checked_rem(self.cfg.policy_delay as u64) == Some(0);
+        if actor_due {
             let (actor_loss, log_pi_mean) = self.actor_grads(batch, alpha);
             self.actor.step();
             stats.alpha_loss = self.alpha_step(log_pi_mean);
@@ -251,6 +258,11 @@ impl Sac {
     /// Current temperature α = exp(log α).
     pub fn alpha(&self) -> f32 {
         self.log_alpha.exp()
+    }
+
+    /// Makes the current actor the anchor of `anchor_weight` (done by a warm start).
+    pub(crate) fn set_anchor(&mut self) {
+        self.anchor = Some(self.actor.net.clone());
     }
 
     /// Gradient updates performed so far.

@@ -62,6 +62,29 @@ fn actor_gradients_match_finite_differences() {
 }
 
 #[test]
+fn anchored_actor_gradients_match_finite_differences() {
+    let (mut sac, batch) = tiny();
+    sac.cfg.anchor_weight = 0.8;
+    sac.set_anchor();
+    let mut rng = stream(5, Stream::Sample);
+    sac.actor.net.params.iter_mut().for_each(|p| *p += rng.gen_range(-0.3..0.3));
+    draw_noise(&mut sac);
+    let alpha = 0.7;
+    let anchored = sac.actor_grads(&batch, alpha).0;
+    let analytic = sac.actor.grads.clone();
+    let n = check_gradient("anchored actor", &analytic, |i, d| {
+        sac.actor.net.params[i] += d;
+        let loss = sac.actor_grads(&batch, alpha).0;
+        sac.actor.net.params[i] -= d;
+        loss
+    });
+    assert!(n > 5, "only {n} significant actor gradients");
+    sac.cfg.anchor_weight = 0.0;
+    let plain = sac.actor_grads(&batch, alpha).0;
+    assert!(anchored - plain > 1e-3, "the anchor term adds nothing: {anchored} vs {plain}");
+}
+
+#[test]
 fn alpha_gradient_matches_finite_differences() {
     for (log_pi, target) in [(-1.3f32, -2.0f32), (3.0, -2.0)] {
         let (_, g) = losses::alpha_loss_grad(0.4, log_pi, target);

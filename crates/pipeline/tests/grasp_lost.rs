@@ -1,0 +1,73 @@
+//! `training.end_after_grasp_lost_steps`: a closed-gripper stage that starts holding its object ends, with
+//! `object_lost_penalty`, once the object has been out of the grasp for that many steps in a row.
+use skillchain_pipeline::config::TrainingConfig;
+use skillchain_pipeline::rollout::run_grasp;
+use skillchain_pipeline::stage_env::StageEnv;
+use skillchain_pipeline::start_states::StartPool;
+use skillchain_pipeline::RunConfig;
+use skillchain_rl::Env;
+use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::skills::GraspSkill;
+use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+
+/// The stack scene with cube A grasped at the reset pose (placed between the fingers, then closed on).
+fn cube_in_hand() -> TaskEnv {
+    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
+    env.reset(3);
+    env.sim_mut().set_gripper(0.021);
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
+    let p = env.sim().grip_pos();
+    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
+    env.sim_mut().forward();
+    let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 1000.0, centre_kd: 40.0, lift_steps: 0, lift_distance: 0.0 };
+    assert!(run_grasp(&mut env, &grasp, &mut |_, _| {}).unwrap().success, "the cube is held");
+    env
+}
+
+/// The stack's reach-over (gripper closed) as an env starting from the held cube.
+fn reach_over(limit: usize) -> StageEnv {
+    let env = cube_in_hand();
+    let stage = RunConfig::default().chains.of(TaskKind::Stack).iter().find(|s| s.name == "reach-over").unwrap().clone();
+    let training = TrainingConfig { end_after_grasp_lost_steps: limit, ..TrainingConfig::default() };
+    let pool = StartPool { states: vec![env.snapshot()], attempts: 1 };
+    StageEnv::new(env, stage, pool, &training)
+}
+
+/// Moves cube A 30 cm to the side, on the table, out of the hand.
+fn knock_cube_away(senv: &mut StageEnv) {
+    let env = senv.task_env_mut();
+    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
+    let q = &mut env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 3];
+    q[1] += 0.3;
+    env.sim_mut().forward();
+}
+
+/// Steps with zero torques until the episode ends or `steps` have passed; the step it ended at and its reward.
+fn run(senv: &mut StageEnv, steps: usize) -> Option<(usize, f32)> {
+    (1..=steps).find_map(|t| {
+        let r = senv.step(&[0.0; 7]).unwrap();
+        (r.terminated || r.truncated).then_some((t, r.reward))
+    })
+}
+
+#[test]
+fn a_dropped_object_ends_the_episode_after_the_configured_steps() {
+    let mut senv = reach_over(3);
+    senv.reset(0).unwrap();
+    knock_cube_away(&mut senv);
+    let (t, reward) = run(&mut senv, 10).expect("the episode ends");
+    assert_eq!(t, 3);
+    assert!(reward <= -10.0, "the step carries object_lost_penalty: {reward}");
+    assert!(senv.last_episode.object_lost && !senv.last_episode.success);
+}
+
+#[test]
+fn a_held_object_or_the_option_off_does_not_end_the_episode() {
+    let mut held = reach_over(3);
+    held.reset(0).unwrap();
+    assert_eq!(run(&mut held, 20), None, "the cube stays in the hand");
+    let mut off = reach_over(0);
+    off.reset(0).unwrap();
+    knock_cube_away(&mut off);
+    assert_eq!(run(&mut off, 20), None, "without the option a drop does not end the episode");
+}
