@@ -5,30 +5,9 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// A tiny, fast configuration: one learned stage (stack reach), short horizon, small network, updates from
-/// step 64 on.
-const TINY: &str = r#"
-[sac]
-hidden = [32, 32]
-batch = 32
-learning_starts = 64
-buffer_size = 10000
+use common::TINY;
 
-[training]
-horizon = 40
-checkpoint_every_episodes = 2
-early_stop_success = 1.01
-
-[[chains.stack]]
-name = "reach"
-gripper = "open"
-episodes = 6
-[chains.stack.skill]
-kind = "reach"
-target = "block"
-k = [-2.0, -2.0, -1.0]
-success_sq = [1.25e-4, 1.25e-4, 1.75e-4]
-"#;
+mod common;
 
 fn run(args: &[&str]) -> (bool, String, String) {
     let out = Command::new(BIN).args(args).output().expect("binary runs");

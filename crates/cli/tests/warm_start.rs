@@ -5,31 +5,12 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// One learned stage (stack reach), short horizon, small network, updates from step 64 on; the actor is
-/// not updated during the first 10 000 updates.
-const TINY: &str = r#"
-[sac]
-hidden = [32, 32]
-batch = 32
-learning_starts = 64
-buffer_size = 10000
-actor_warmup_updates = 10000
+mod common;
 
-[training]
-horizon = 40
-checkpoint_every_episodes = 2
-early_stop_success = 1.01
-
-[[chains.stack]]
-name = "reach"
-gripper = "open"
-episodes = 6
-[chains.stack.skill]
-kind = "reach"
-target = "block"
-k = [-2.0, -2.0, -1.0]
-success_sq = [1.25e-4, 1.25e-4, 1.75e-4]
-"#;
+/// [`common::TINY`] with the actor not updated during the first 10 000 updates.
+fn tiny_warm() -> String {
+    common::TINY.replace("buffer_size = 10000", "buffer_size = 10000\nactor_warmup_updates = 10000")
+}
 
 fn run(args: &[&str]) -> (bool, String) {
     let out = Command::new(BIN).args(args).output().expect("binary runs");
@@ -51,11 +32,11 @@ fn summary(dir: &Path) -> serde_json::Value {
 fn warm_start_keeps_the_source_actor_records_it_and_stops_at_the_step_budget() {
     let tmp = tempfile::tempdir().unwrap();
     let config = tmp.path().join("tiny.toml");
-    std::fs::write(&config, TINY.replace("actor_warmup_updates = 10000", "")).unwrap();
+    std::fs::write(&config, common::TINY).unwrap();
     let (source, warm) = (tmp.path().join("source"), tmp.path().join("warm"));
     let (ok, out) = train(&config, &source, &["--episodes", "4"]);
     assert!(ok, "{out}");
-    std::fs::write(&config, TINY).unwrap();
+    std::fs::write(&config, tiny_warm()).unwrap();
     let source_s = source.to_string_lossy().to_string();
     let (ok, out) = train(&config, &warm, &["--stage", "reach", "--episodes", "100", "--max-steps", "100", "--warm-start", &source_s]);
     assert!(ok, "{out}");
@@ -67,6 +48,11 @@ fn warm_start_keeps_the_source_actor_records_it_and_stops_at_the_step_budget() {
     let steps = s["env_steps"].as_u64().unwrap();
     assert!((100..140).contains(&steps), "stopped at {steps} steps, budget 100, horizon 40");
     assert!(s["updates"].as_u64().unwrap() > 0, "no update ran: {s}");
+    // A stage warm-started from a warm-started one counts both sources' steps.
+    let (again, warm_s) = (tmp.path().join("again"), warm.to_string_lossy().to_string());
+    let (ok, out) = train(&config, &again, &["--stage", "reach", "--episodes", "2", "--warm-start", &warm_s]);
+    assert!(ok, "{out}");
+    assert_eq!(summary(&again)["warm_start"]["env_steps"].as_u64().unwrap(), steps + src["env_steps"].as_u64().unwrap());
     // Trained again without a warm start, the stage no longer claims one.
     let (ok, out) = train(&config, &warm, &["--stage", "reach", "--episodes", "2"]);
     assert!(ok, "{out}");
@@ -77,7 +63,7 @@ fn warm_start_keeps_the_source_actor_records_it_and_stops_at_the_step_budget() {
 fn warm_start_refuses_a_missing_policy_or_a_missing_stage() {
     let tmp = tempfile::tempdir().unwrap();
     let config = tmp.path().join("tiny.toml");
-    std::fs::write(&config, TINY).unwrap();
+    std::fs::write(&config, tiny_warm()).unwrap();
     let empty = tmp.path().join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let empty_s = empty.to_string_lossy().to_string();

@@ -42,8 +42,8 @@ pub struct TrainRequest<'a> {
 pub struct WarmStart {
     /// The policies directory given to `train --warm-start`.
     pub from: String,
-    /// Environment steps the source stage was trained for (its `summary.json`), if recorded: the stage's
-    /// total budget is this plus [`StageSummary::env_steps`].
+    /// Environment steps the source stage was trained for (its `summary.json`, including its own warm
+    /// start's), if recorded: the stage's total budget is this plus [`StageSummary::env_steps`].
     pub env_steps: Option<u64>,
 }
 
@@ -253,7 +253,9 @@ fn warm_start(trainer: &mut Trainer, from: &Path, dir: &Path, stage: &str) -> Re
     let source = stage_dir(from, stage);
     let policy = Policy::load(&source.join(POLICY_FILE), 0)?;
     trainer.warm_start(&policy)?;
-    let env_steps = std::fs::read(source.join("summary.json")).ok().and_then(|b| serde_json::from_slice::<StageSummary>(&b).ok()).map(|s| s.env_steps);
+    let source_summary = std::fs::read(source.join("summary.json")).ok().and_then(|b| serde_json::from_slice::<StageSummary>(&b).ok());
+    // A source that was itself warm-started counts the steps of its own source too.
+    let env_steps = source_summary.map(|s| s.env_steps + s.warm_start.and_then(|w| w.env_steps).unwrap_or(0));
     let record = WarmStart { from: from.display().to_string(), env_steps };
     tracing::info!(stage, from = %record.from, source_env_steps = ?env_steps, "actor warm-started from a trained policy");
     write_atomic(&dir.join(WARM_START_FILE), serde_json::to_string_pretty(&record).expect("json").as_bytes())?;

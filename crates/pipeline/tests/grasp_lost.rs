@@ -8,17 +8,13 @@ use skillchain_pipeline::RunConfig;
 use skillchain_rl::Env;
 use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::skills::GraspSkill;
-use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+use skillchain_tasks::{TaskEnv, TaskKind};
+
+mod common;
 
 /// The stack scene with cube A grasped at the reset pose (placed between the fingers, then closed on).
 fn cube_in_hand() -> TaskEnv {
-    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
-    env.reset(3);
-    env.sim_mut().set_gripper(0.021);
-    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
-    let p = env.sim().grip_pos();
-    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
-    env.sim_mut().forward();
+    let (mut env, _) = common::cube_between_the_fingers();
     let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 1000.0, centre_kd: 40.0, lift_steps: 0, lift_distance: 0.0 };
     assert!(run_grasp(&mut env, &grasp, &mut |_, _| {}).unwrap().success, "the cube is held");
     env

@@ -1,10 +1,11 @@
 //! The scripted grasp's centring (the grip site moves onto the grasp point before the gripper closes) and
 //! lift (the closed hand rises with the object).
 use skillchain_pipeline::rollout::run_grasp;
-use skillchain_tasks::objects::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::skills::{GraspSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+
+mod common;
 
 fn handle_distance(env: &TaskEnv) -> f64 {
     let q = env.quantities();
@@ -38,13 +39,7 @@ fn centring_without_stiffness_is_refused_by_validation() {
 /// Cube A (4 cm) floating level between the fingers at the reset pose, each pad 1 mm from it, then grasped
 /// by `grasp`; returns the outcome and how far cube A rose (m).
 fn grasp_cube_between_the_fingers(grasp: &GraspSkill) -> (skillchain_pipeline::rollout::StageOutcome, f64) {
-    let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
-    env.reset(3);
-    env.sim_mut().set_gripper(0.021);
-    let ObjectHandles::Stack(h) = env.objects().clone() else { panic!("stack scene") };
-    let p = env.sim().grip_pos();
-    env.sim_mut().data_mut().qpos_mut()[h.cube_a.qpos..h.cube_a.qpos + 7].copy_from_slice(&[p[0], p[1], p[2], 1.0, 0.0, 0.0, 0.0]);
-    env.sim_mut().forward();
+    let (mut env, h) = common::cube_between_the_fingers();
     let z = |env: &TaskEnv| env.sim().data().qpos()[h.cube_a.qpos + 2];
     let z0 = z(&env);
     let out = run_grasp(&mut env, grasp, &mut |_, _| {}).unwrap();

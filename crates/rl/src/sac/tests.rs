@@ -45,20 +45,25 @@ fn critic_gradients_match_finite_differences() {
     }
 }
 
+/// Checks the actor loss's analytic gradient against finite differences and returns the loss.
+fn check_actor_gradients(name: &str, sac: &mut Sac, batch: &Batch, alpha: f32) -> f32 {
+    let loss = sac.actor_grads(batch, alpha).0;
+    let analytic = sac.actor.grads.clone();
+    let n = check_gradient(name, &analytic, |i, d| {
+        sac.actor.net.params[i] += d;
+        let loss = sac.actor_grads(batch, alpha).0;
+        sac.actor.net.params[i] -= d;
+        loss
+    });
+    assert!(n > 5, "{name}: only {n} significant actor gradients");
+    loss
+}
+
 #[test]
 fn actor_gradients_match_finite_differences() {
     let (mut sac, batch) = tiny();
     draw_noise(&mut sac);
-    let alpha = 0.7;
-    sac.actor_grads(&batch, alpha);
-    let analytic = sac.actor.grads.clone();
-    let n = check_gradient("actor", &analytic, |i, d| {
-        sac.actor.net.params[i] += d;
-        let loss = sac.actor_grads(&batch, alpha).0;
-        sac.actor.net.params[i] -= d;
-        loss
-    });
-    assert!(n > 5, "only {n} significant actor gradients");
+    check_actor_gradients("actor", &mut sac, &batch, 0.7);
 }
 
 #[test]
@@ -69,18 +74,9 @@ fn anchored_actor_gradients_match_finite_differences() {
     let mut rng = stream(5, Stream::Sample);
     sac.actor.net.params.iter_mut().for_each(|p| *p += rng.gen_range(-0.3..0.3));
     draw_noise(&mut sac);
-    let alpha = 0.7;
-    let anchored = sac.actor_grads(&batch, alpha).0;
-    let analytic = sac.actor.grads.clone();
-    let n = check_gradient("anchored actor", &analytic, |i, d| {
-        sac.actor.net.params[i] += d;
-        let loss = sac.actor_grads(&batch, alpha).0;
-        sac.actor.net.params[i] -= d;
-        loss
-    });
-    assert!(n > 5, "only {n} significant actor gradients");
+    let anchored = check_actor_gradients("anchored actor", &mut sac, &batch, 0.7);
     sac.cfg.anchor_weight = 0.0;
-    let plain = sac.actor_grads(&batch, alpha).0;
+    let plain = sac.actor_grads(&batch, 0.7).0;
     assert!(anchored - plain > 1e-3, "the anchor term adds nothing: {anchored} vs {plain}");
 }
 
