@@ -9,8 +9,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
 /// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
 /// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 96.35 %, nut-square 69.70 %). The
-/// door grasp and
-/// chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
+/// door grasp and chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
 /// also runs after failed assemblies and seats 6 of 10, and the square chain scores 0.7 (one of them saved
 /// by the put's retry; session 9's chain: 0.6).

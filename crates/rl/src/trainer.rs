@@ -60,9 +60,6 @@ pub struct Trainer {
     pub(crate) last_update: Option<UpdateStats>,
     /// `None` between episodes (the next step resets the env).
     pub(crate) episode: Option<EpisodeState>,
-    /// The actor came from a trained policy ([`Trainer::warm_start`]): it acts from the first step
-    /// instead of uniform random actions.
-    pub(crate) warm_started: bool,
     action: Vec<f32>,
 }
 
@@ -90,14 +87,13 @@ impl Trainer {
             counters: Counters::default(),
             last_update: None,
             episode: None,
-            warm_started: false,
             action: vec![0.0; act_dim],
         })
     }
 
     /// One environment step: resets the env first if between episodes (seed from the reset stream),
-    /// acts (uniform random before `learning_starts` unless warm-started, then the stochastic policy), stores the
-    /// transition (`terminated` only masks bootstrapping; a truncated step keeps its real final obs),
+    /// acts (uniform random before `learning_starts` unless warm-started, then the stochastic policy),
+    /// stores the transition (`terminated` only masks bootstrapping; a truncated step keeps its real final obs),
     /// runs `updates_per_step` updates once the buffer holds max(batch, learning_starts), and returns a
     /// summary when the episode ended.
     pub fn step<E: Env>(&mut self, env: &mut E) -> Result<Option<EpisodeSummary>, TrainError<E::Error>> {
@@ -112,7 +108,7 @@ impl Trainer {
                 EpisodeState { obs, length: 0, ret: 0.0, reset_seed }
             }
         };
-        if !self.warm_started && self.counters.env_steps < self.sac.config().learning_starts as u64 {
+        if !self.is_warm_started() && self.counters.env_steps < self.sac.config().learning_starts as u64 {
             self.action.iter_mut().for_each(|a| *a = self.warmup_rng.gen_range(-1.0..=1.0));
         } else {
             self.sac.act_into(&ep.obs, false, &mut self.action);
@@ -147,33 +143,32 @@ impl Trainer {
 
     /// Starts training from a trained actor (critics, α and optimisers stay fresh): copies `policy`'s
     /// weights into the actor, which then acts from the first step, and keeps them as the anchor of
-    /// `anchor_weight`. Pair it with
-    /// `actor_warmup_updates`, so the critics learn this actor's values before it is changed.
+    /// `anchor_weight`. Pair it with `actor_warmup_updates`, so the critics learn this actor's values
+    /// before it is changed.
     ///
     /// # Errors
     /// [`SacError::WarmStartMismatch`] if the policy's dimensions, hidden widths or log-std bounds differ
     /// from the agent's; the trainer is left unchanged.
     pub fn warm_start(&mut self, policy: &Policy) -> Result<(), SacError> {
         let (m, cfg) = (policy.meta(), self.sac.config());
-        let bounds = |lo: f64, hi: f64| format!("[{lo}, {hi}]");
+        let bounds = |lo: f32, hi: f32| format!("[{lo}, {hi}]");
         let checks = [
             ("obs_dim", m.obs_dim.to_string(), self.sac.obs_dim().to_string()),
             ("act_dim", m.act_dim.to_string(), self.sac.act_dim().to_string()),
             ("hidden", format!("{:?}", m.hidden), format!("{:?}", cfg.hidden)),
-            ("log_std bounds", bounds(f64::from(m.log_std_min), f64::from(m.log_std_max)), bounds(f64::from(cfg.log_std_min as f32), f64::from(cfg.log_std_max as f32))),
+            ("log_std bounds", bounds(m.log_std_min, m.log_std_max), bounds(self.sac.bounds.min, self.sac.bounds.max)),
         ];
         if let Some((what, found, expected)) = checks.into_iter().find(|(_, f, e)| f != e) {
             return Err(SacError::WarmStartMismatch { what, found, expected });
         }
         self.sac.actor.net.params.copy_from_slice(policy.actor_params());
         self.sac.set_anchor();
-        self.warm_started = true;
         Ok(())
     }
 
-    /// Whether the actor was warm-started from a trained policy.
+    /// Whether the actor was warm-started from a trained policy (it then holds that policy as its anchor).
     pub fn is_warm_started(&self) -> bool {
-        self.warm_started
+        self.sac.anchor.is_some()
     }
 
     /// Runs the configured number of updates if the buffer is warm enough.

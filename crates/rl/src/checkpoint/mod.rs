@@ -61,10 +61,8 @@ pub struct CheckpointMeta {
     /// Whether the trainer had update statistics (stored bit-exactly in tensor `stats.trainer`, as
     /// JSON cannot hold non-finite losses; the agent's own are in `stats.agent`).
     pub has_last_update: bool,
-    /// The actor was warm-started from a trained policy (absent in older checkpoints: false).
-    #[serde(default)]
-    pub warm_started: bool,
-    /// The agent holds an anchor actor (tensor `anchor`; absent in older checkpoints: false).
+    /// The agent was warm-started and holds the actor it started from (tensor `anchor`; absent in older
+    /// checkpoints: false).
     #[serde(default)]
     pub has_anchor: bool,
 }
@@ -148,7 +146,6 @@ impl Trainer {
             t.restore_buffer(&reader, b, &path)?;
         }
         t.counters = meta.counters;
-        t.warm_started = meta.warm_started;
         t.last_update = if meta.has_last_update { Some(read_stats(&reader, "stats.trainer")?) } else { None };
         Ok(t)
     }
@@ -188,7 +185,6 @@ impl Trainer {
             alpha_adam_step: s.alpha_adam.as_ref().map(|a| a.t),
             buffer: include_buffer.then_some(BufferMeta { len: self.buffer.len, next: self.buffer.next }),
             has_last_update: self.last_update.is_some(),
-            warm_started: self.warm_started,
             has_anchor: s.anchor.is_some(),
         }
     }

@@ -206,7 +206,8 @@ impl Sac {
     }
 
     /// One SAC gradient update on `batch`: critics, then (every `policy_delay` updates, once
-    /// `actor_warmup_updates` are done) actor and α, then Polyak averaging of the targets. α in all losses is its value at the start of the update.
+    /// `actor_warmup_updates` are done) actor and α, then Polyak averaging of the targets. α in all losses
+    /// is its value at the start of the update.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         self.check_batch(batch)?;
         fill_normal(&mut self.update_rng, &mut self.work.eps_next);
