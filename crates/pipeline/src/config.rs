@@ -47,8 +47,13 @@ pub struct TrainingConfig {
     /// 0 keeps it for the whole run (default 0). A stage trained on 200 fixed states can reach 98 % on them
     /// and far less on new ones (round-nut assembly: 98 % training, 82 % in the 4 x 500 evaluation).
     pub start_pool_refresh_episodes: usize,
-    /// Write a checkpoint every this many episodes (default 20).
+    /// Write a checkpoint (and the CSV and plot) every this many episodes (default 20).
     pub checkpoint_every_episodes: usize,
+    /// ... but only once at least this many environment steps have passed since the last one (default 0 =
+    /// at every interval). A checkpoint holds the replay buffer (about 0.5 GB at 1M transitions, about 1 s
+    /// per 200 MB to write), so a stage whose episodes end early on success would otherwise spend much of
+    /// its wall-clock saving; where checkpoints fall does not change what is learned.
+    pub checkpoint_min_env_steps: u64,
     /// Stop a stage early once the moving success rate over `early_stop_window` episodes reaches this
     /// (default 0.99; 1.01 disables early stopping).
     pub early_stop_success: f64,
@@ -95,6 +100,7 @@ impl Default for TrainingConfig {
             start_pool_max_attempts_per_state: 20,
             start_pool_refresh_episodes: 0,
             checkpoint_every_episodes: 20,
+            checkpoint_min_env_steps: 0,
             early_stop_success: 0.99,
             early_stop_window: 50,
             select_every_episodes: 0,

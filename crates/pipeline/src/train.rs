@@ -1,7 +1,7 @@
 //! Training one learned stage with SAC from its start-state pool: per-episode CSV, moving-average plot,
 //! periodic atomic checkpoints (a kill loses at most one interval), resume, early stop at the success bar,
 //! and the exported policy.
-use crate::config::RunConfig;
+use crate::config::{RunConfig, TrainingConfig};
 use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
@@ -200,6 +200,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let mut steps_to_bar = rows.iter().find(|r| r.success_rate >= t.early_stop_success).map(|r| r.env_steps);
     let max_steps = req.max_env_steps.unwrap_or(u64::MAX);
     let over_step_budget = |t: &Trainer| t.env_steps() >= max_steps && t.at_episode_boundary();
+    let mut saved_at_steps = trainer.env_steps();
     while (trainer.episodes() as usize) < req.episodes && !over_step_budget(&trainer) && steps_to_bar.is_none() {
         let Some(summary) = trainer.step(&mut senv)? else { continue };
         let facts = senv.last_episode;
@@ -215,8 +216,9 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         if let Some(sel) = selection.as_mut().filter(|_| episodes.is_multiple_of(t.select_every_episodes)) {
             sel.consider(&trainer, &dir)?;
         }
-        if episodes.is_multiple_of(t.checkpoint_every_episodes) {
+        if checkpoint_due(t, episodes, trainer.env_steps() - saved_at_steps) {
             save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+            saved_at_steps = trainer.env_steps();
         }
     }
     save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
@@ -245,6 +247,12 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)
+}
+
+/// Whether the loop writes a checkpoint after episode `episodes`, `steps_since_save` environment steps after
+/// the last one: at every `checkpoint_every_episodes`, once `checkpoint_min_env_steps` have passed.
+fn checkpoint_due(t: &TrainingConfig, episodes: usize, steps_since_save: u64) -> bool {
+    episodes.is_multiple_of(t.checkpoint_every_episodes) && steps_since_save >= t.checkpoint_min_env_steps
 }
 
 /// Copies the actor of stage `stage` under the policies directory `from` into `trainer` and records where it
@@ -286,4 +294,20 @@ fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog]
         tracing::warn!(%e, "could not draw the learning curve");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_checkpoint_waits_for_its_interval_and_for_the_minimum_steps_since_the_last() {
+        let every_20 = TrainingConfig { checkpoint_every_episodes: 20, ..TrainingConfig::default() };
+        assert!(checkpoint_due(&every_20, 40, 0), "no step minimum: every interval");
+        assert!(!checkpoint_due(&every_20, 41, 10_000), "between intervals");
+        let at_least_5000 = TrainingConfig { checkpoint_min_env_steps: 5000, ..every_20 };
+        assert!(!checkpoint_due(&at_least_5000, 40, 4999), "interval reached, too few steps since the last");
+        assert!(checkpoint_due(&at_least_5000, 40, 5000));
+        assert!(!checkpoint_due(&at_least_5000, 41, 9000), "enough steps, but between intervals");
+    }
 }
