@@ -8,11 +8,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 /// "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle" and "put" the scripted
 /// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
 /// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
-/// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 96.35 %, nut-square 69.70 %). The
+/// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 96.35 %, nut-square 85.35 %). The
 /// door grasp and chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
 /// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
-/// also runs after failed assemblies and seats 6 of 10, and the square chain scores 0.7 (one of them saved
-/// by the put's retry; session 9's chain: 0.6).
+/// also runs after failed assemblies. With the session-13 square assembly the put seats 8 of 10 and the
+/// chain scores 0.8 (the session-6 assembly: put 0.6, chain 0.7; both assemble 0.8).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.9),
     ("door", "grasp", 0.9),
@@ -42,8 +42,9 @@ const FLOORS: &[(&str, &str, f64)] = &[
     ("nut-square", "recentre", 1.0),
     ("nut-square", "reach-handle", 0.7),
     ("nut-square", "finish-handle", 1.0),
-    ("nut-square", "put", 0.5),
-    ("nut-square", "chain", 0.7),
+    ("nut-square", "assemble", 0.7),
+    ("nut-square", "put", 0.7),
+    ("nut-square", "chain", 0.8),
 ];
 
 /// The smoke evaluation's JSON report for one task's shipped policies.
