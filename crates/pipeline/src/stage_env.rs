@@ -37,8 +37,9 @@ pub struct StageEnv {
     object_lost_penalty: f64,
     off_table_slack: f64,
     grasp_lost_limit: usize,
-    /// The episode started with the object grasped (only then can it lose the grasp).
-    started_grasped: bool,
+    /// The grasp-lost end applies this episode: the option is on, the stage keeps the gripper closed and
+    /// the episode started with the object grasped (set at reset).
+    grasp_can_be_lost: bool,
     /// Consecutive steps without the grasp.
     ungrasped_steps: usize,
     t: usize,
@@ -60,7 +61,7 @@ impl StageEnv {
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
             end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
             off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,
-            started_grasped: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
+            grasp_can_be_lost: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
         }
     }
@@ -83,7 +84,7 @@ impl StageEnv {
     /// Counts steps without the grasp; true once `end_after_grasp_lost_steps` in a row have passed in a
     /// closed-gripper stage that started holding its object.
     fn grasp_lost(&mut self, grasping: bool) -> bool {
-        if self.grasp_lost_limit == 0 || self.stage.gripper != GripperMode::Closed || !self.started_grasped {
+        if !self.grasp_can_be_lost {
             return false;
         }
         self.ungrasped_steps = if grasping { 0 } else { self.ungrasped_steps + 1 };
@@ -118,7 +119,7 @@ impl Env for StageEnv {
         self.t = 0;
         self.current = EpisodeFacts::default();
         let q = self.env.quantities();
-        self.started_grasped = q.grasping;
+        self.grasp_can_be_lost = self.grasp_lost_limit > 0 && self.stage.gripper == GripperMode::Closed && q.grasping;
         self.ungrasped_steps = 0;
         self.env.observe_into(&q, &mut self.obs);
         Ok(self.obs.clone())
