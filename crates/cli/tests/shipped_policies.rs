@@ -1,4 +1,4 @@
-//! The policies we ship under policies/<task>/ load and score above a modest floor on a handful of
+//! The policies we ship under policies/<task>/assisted/ load and score above a modest floor on a handful of
 //! episodes (a fast regression check; the full 4 x 500 evaluation is in RESULTS.md).
 use std::process::Command;
 
@@ -62,7 +62,7 @@ fn shipped_policies_load_and_score_above_a_floor() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
     let mut reports: Vec<(&str, serde_json::Value)> = Vec::new();
     for &(task, stage, floor) in FLOORS {
-        let dir = root.join(task);
+        let dir = root.join(task).join("assisted");
         let learned = !["chain", "grasp", "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         if !reports.iter().any(|(t, _)| *t == task) {

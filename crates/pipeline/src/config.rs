@@ -141,6 +141,16 @@ impl ChainsConfig {
             TaskKind::NutRound => &self.nut_round,
         }
     }
+
+    /// The stages of `task`, to change.
+    pub fn of_mut(&mut self, task: TaskKind) -> &mut Vec<StageConfig> {
+        match task {
+            TaskKind::Door => &mut self.door,
+            TaskKind::Stack => &mut self.stack,
+            TaskKind::NutSquare => &mut self.nut_square,
+            TaskKind::NutRound => &mut self.nut_round,
+        }
+    }
 }
 
 /// Everything a run needs.
@@ -254,6 +264,9 @@ fn validate_chain(task: TaskKind, stages: &[StageConfig], env_cfg: &EnvConfig) -
             return Err(invalid(stage_key, format!("skill does not apply to the {task} scene")));
         }
         s.skill.validate().map_err(|reason| invalid(&stage_key, reason))?;
+        if s.horizon == Some(0) {
+            return Err(invalid(stage_key, "horizon must be at least 1"));
+        }
         if let Some(r) = &s.retry {
             let from = stages[..i].iter().position(|o| o.name == r.from);
             let between = |name: &String| from.is_some_and(|f| stages[f + 1..i].iter().any(|o| &o.name == name));

@@ -14,6 +14,7 @@ use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
 use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::protocol::protocol_of;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
 
@@ -29,6 +30,8 @@ pub struct EvalRequest<'a> {
     /// Learned stages sample their actions instead of acting with the policy's mean (the paper's protocol
     /// and our default is deterministic).
     pub stochastic: bool,
+    /// The recipe the policies were trained with, if known (reported as is).
+    pub recipe: Option<&'a str>,
 }
 
 /// Success rates of one stage (or the chain) per trial, in [0, 1].
@@ -43,6 +46,8 @@ pub struct Rates {
 pub struct StageRates {
     pub name: String,
     pub kind: &'static str,
+    /// Trained with SAC (true) or scripted (false).
+    pub learned: bool,
     /// False when the directory has no policy for this stage (or an earlier one): it was not run, and the
     /// full chain cannot succeed.
     pub trained: bool,
@@ -104,6 +109,11 @@ impl Tally {
 #[derive(Debug, Clone, Serialize)]
 pub struct EvalReport {
     pub task: String,
+    /// The recipe evaluated (`eval --recipe`, or the `recipe.toml` of the policies directory); `None` for a
+    /// bare config.
+    pub recipe: Option<String>,
+    /// "paper" when the chain satisfies the paper's protocol (`skillchain_tasks::protocol`), else "assisted".
+    pub protocol: &'static str,
     pub episodes_per_trial: usize,
     pub seed: u64,
     /// Whether the learned stages sampled their actions.
@@ -171,12 +181,14 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
             let clean: Vec<f64> = (0..req.trials).map(|t| rate(tally.clean_successes[k][t], tally.clean_attempts[k][t])).collect();
             let after_successes = Rates { mean: mean(&clean), trials: clean };
             let (attempts, continued, retried) = (tally.attempts[k].clone(), tally.continued[k].clone(), tally.retried[k].clone());
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), trained: k < n, mean: mean(&trials), trials, attempts, continued, retried, after_successes }
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), learned: s.skill.is_learned(), trained: k < n, mean: mean(&trials), trials, attempts, continued, retried, after_successes }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();
     Ok(EvalReport {
         task: req.task.name().into(),
+        recipe: req.recipe.map(str::to_string),
+        protocol: protocol_of(req.task, stages).name(),
         episodes_per_trial: req.episodes,
         seed: req.seed,
         stochastic: req.stochastic,
@@ -202,7 +214,8 @@ impl EvalReport {
     pub fn to_table(&self) -> String {
         let trials = self.chain.trials.len();
         let mode = if self.stochastic { ", sampled actions" } else { "" };
-        let mut out = format!("{} — {} trials x {} episodes (seed {}{mode})\n", self.task, trials, self.episodes_per_trial, self.seed);
+        let recipe = self.recipe.as_deref().map_or(String::new(), |r| format!(", recipe {r}"));
+        let mut out = format!("{} — {} protocol{recipe} — {} trials x {} episodes (seed {}{mode})\n", self.task, self.protocol, trials, self.episodes_per_trial, self.seed);
         out.push_str(&format!("{:<14}{:<10}", "stage", "kind"));
         for t in 0..trials {
             out.push_str(&format!("{:>10}", format!("Trial {}", t + 1)));

@@ -5,6 +5,7 @@ pub mod config;
 pub mod curves;
 pub mod eval;
 pub mod plot;
+pub mod recipe;
 pub mod rollout;
 pub mod scripted;
 pub mod selection;

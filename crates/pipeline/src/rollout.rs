@@ -33,6 +33,12 @@ impl StageLimits {
     pub fn of(training: &crate::config::TrainingConfig) -> Self {
         Self { horizon: training.horizon, stop_on_success: training.terminate_on_success, deterministic: true }
     }
+
+    /// These limits as `stage` runs under them: its own `horizon` and `terminate_on_success`, where it
+    /// sets them, replace the run's.
+    pub fn for_stage(self, stage: &StageConfig) -> Self {
+        Self { horizon: stage.horizon.unwrap_or(self.horizon), stop_on_success: stage.terminate_on_success.unwrap_or(self.stop_on_success), ..self }
+    }
 }
 
 /// Called after every control step with the stage index and the step within the stage (for rendering).
@@ -75,7 +81,7 @@ pub fn run_learned(
     limits: StageLimits,
     hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
-    let StageLimits { horizon, stop_on_success, deterministic } = limits;
+    let StageLimits { horizon, stop_on_success, deterministic } = limits.for_stage(stage);
     let mut obs = Vec::with_capacity(env.task().obs_dim());
     let mut act = vec![0.0f32; policy.meta().act_dim];
     let mut a = [0.0f64; GRIPPER + 1];

@@ -56,8 +56,10 @@ impl StageEnv {
     /// Wraps `env` for `stage`. An empty pool means fresh randomised resets.
     pub fn new(env: TaskEnv, stage: StageConfig, pool: StartPool, training: &TrainingConfig) -> Self {
         let obs = Vec::with_capacity(env.task().obs_dim());
+        let horizon = stage.horizon.unwrap_or(training.horizon);
+        let terminate_on_success = stage.terminate_on_success.unwrap_or(training.terminate_on_success);
         Self {
-            env, stage, pool, horizon: training.horizon, terminate_on_success: training.terminate_on_success,
+            env, stage, pool, horizon, terminate_on_success,
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
             end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
             off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,

@@ -18,6 +18,8 @@ fn loose_reach(name: &str) -> StageConfig {
         episodes: Some(1),
         continue_on_failure: false,
         retry: None,
+        horizon: None,
+        terminate_on_success: None,
     }
 }
 

@@ -43,6 +43,16 @@ pub struct StageConfig {
     /// failed grasp or put: the arm returns over the (dropped) object and grasps it again.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub retry: Option<Retry>,
+    /// Steps per episode of this learned stage, in training and whenever it runs in a chain (default:
+    /// `training.horizon`, the paper's 300). A recipe's per-stage `training.horizon` sets it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizon: Option<usize>,
+    /// Whether this learned stage ends, and hands over to the next, at the first step its success
+    /// criterion holds (default: `training.terminate_on_success`). With `false` it runs its whole horizon
+    /// and succeeds if the criterion holds at the end ("get there and stay"). A recipe's per-stage
+    /// `training.terminate_on_success` sets it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terminate_on_success: Option<bool>,
 }
 
 /// Where a failed stage's chain goes back to, and how often per episode (`StageConfig::retry`).
@@ -78,7 +88,7 @@ const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
 
 fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
     let episodes = paper_budget(name, &skill);
-    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false, retry: None }
+    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false, retry: None, horizon: None, terminate_on_success: None }
 }
 
 /// The paper's episode budget of each learned stage (section 5).

@@ -5,6 +5,7 @@ pub mod chains;
 pub mod config;
 pub mod env;
 pub mod objects;
+pub mod protocol;
 pub mod observation;
 pub mod quantities;
 pub mod scenes;

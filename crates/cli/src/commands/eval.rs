@@ -1,5 +1,5 @@
 //! `skillchain eval`: the paper's evaluation protocol plus the full chain.
-use super::common::{default_policies, progress_bar, resolve_config};
+use super::common::{policy_source, progress_bar, PolicySource};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::eval::{evaluate, EvalRequest};
@@ -11,7 +11,11 @@ use std::path::PathBuf;
 pub struct EvalArgs {
     /// Task: door, stack, nut-square or nut-round.
     pub task: TaskKind,
-    /// Policy or run directory (default: the shipped policies/<task>).
+    /// Recipe whose shipped policies (policies/<task>/<recipe>) are evaluated: a name under
+    /// recipes/<task>/ (paper, assisted) or a path; the default is `paper` unless --policies is given.
+    #[arg(long)]
+    pub recipe: Option<String>,
+    /// Policy or run directory (default: the recipe's shipped policies).
     #[arg(long)]
     pub policies: Option<PathBuf>,
     /// TOML config (default: the one stored with the policies).
@@ -36,9 +40,8 @@ pub struct EvalArgs {
 
 /// Evaluates and prints the report.
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
-    let dir = args.policies.clone().unwrap_or_else(|| default_policies(args.task));
-    let cfg = resolve_config(args.config.as_deref(), Some(&dir))?;
-    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic };
+    let PolicySource { dir, cfg, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
+    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
     let bar = progress_bar((args.trials * args.episodes) as u64, "eval");
     let report = evaluate(&req, &mut |done| bar.set_position(done as u64)).with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;
     bar.finish_and_clear();

@@ -1,5 +1,5 @@
 //! `skillchain render`: an animation of the chain with the trained policies (MuJoCo's renderer, offscreen).
-use super::common::{default_policies, resolve_config};
+use super::common::{policy_source, PolicySource};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::animation::{render_chain, RenderRequest};
@@ -14,7 +14,10 @@ pub struct RenderArgs {
     /// Output file: .gif, or .mp4 (needs ffmpeg).
     #[arg(long)]
     pub out: PathBuf,
-    /// Policy or run directory (default: the shipped policies/<task>).
+    /// Recipe whose shipped policies are rendered (default `paper` unless --policies is given).
+    #[arg(long)]
+    pub recipe: Option<String>,
+    /// Policy or run directory (default: the recipe's shipped policies).
     #[arg(long)]
     pub policies: Option<PathBuf>,
     /// TOML config (default: the one stored with the policies).
@@ -39,8 +42,7 @@ pub struct RenderArgs {
 
 /// Renders and prints a one-line summary.
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let dir = args.policies.clone().unwrap_or_else(|| default_policies(args.task));
-    let cfg = resolve_config(args.config.as_deref(), Some(&dir))?;
+    let PolicySource { dir, cfg, .. } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
     let req = RenderRequest {
         task: args.task, cfg: &cfg, policies_dir: &dir, seed: args.seed, episodes: args.episodes,
         width: args.width, height: args.height, frame_every: args.frame_every,

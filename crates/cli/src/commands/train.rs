@@ -1,8 +1,9 @@
 //! `skillchain train`: train one stage or every learned stage of a task, in chain order.
-use super::common::{progress_bar, resolve_config};
+use super::common::{load_recipe, progress_bar, resolve_config};
 use anyhow::{bail, Context};
 use clap::Args;
-use skillchain_pipeline::store::init_run_dir;
+use skillchain_pipeline::recipe::RECIPE_FILE;
+use skillchain_pipeline::store::{init_run_dir, write_atomic};
 use skillchain_pipeline::train::{train_stage, TrainRequest};
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
@@ -15,6 +16,11 @@ pub struct TrainArgs {
     /// Train only this stage (its earlier stages' policies must be in the run directory).
     #[arg(long)]
     pub stage: Option<String>,
+    /// Recipe to train: a name under recipes/<task>/ (paper, assisted) or a path. Every learned stage
+    /// trains from scratch in chain order under the recipe's per-stage settings and step budgets; a
+    /// resumed run that was started from a recipe uses the copy in its directory.
+    #[arg(long, conflicts_with = "config")]
+    pub recipe: Option<String>,
     /// TOML config (default: the run directory's stored config when resuming, else the paper's values).
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -27,7 +33,8 @@ pub struct TrainArgs {
     /// Episode budget per stage (default: each stage's configured budget, the paper's).
     #[arg(long)]
     pub episodes: Option<usize>,
-    /// Environment-step budget per stage: training stops at the first episode end past it.
+    /// Environment-step budget per stage: training stops at the first episode end past it (replaces a
+    /// recipe's `max_env_steps`).
     #[arg(long)]
     pub max_steps: Option<u64>,
     /// Continue each stage from its checkpoint in the run directory.
@@ -45,7 +52,15 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         let ts = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
         PathBuf::from("runs").join(format!("{}__sac__{}__{}", args.task, args.seed, ts))
     });
-    let cfg = resolve_config(args.config.as_deref(), args.resume.then_some(out.as_path()))?;
+    let recipe = match (&args.recipe, args.resume && out.join(RECIPE_FILE).exists()) {
+        (Some(name), _) => Some(load_recipe(args.task, name)?),
+        (None, true) => Some(load_recipe(args.task, &out.join(RECIPE_FILE).display().to_string())?),
+        (None, false) => None,
+    };
+    let cfg = match &recipe {
+        Some(r) => r.base.clone(),
+        None => resolve_config(args.config.as_deref(), args.resume.then_some(out.as_path()))?,
+    };
     let stages = cfg.chains.of(args.task);
     let selected: Vec<usize> = match &args.stage {
         Some(name) => match stages.iter().position(|s| &s.name == name) {
@@ -56,13 +71,18 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         None => (0..stages.len()).filter(|&i| stages[i].skill.is_learned()).collect(),
     };
     init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
-    tracing::info!(run_dir = %out.display(), "training {}", args.task);
+    if let Some(r) = &recipe {
+        write_atomic(&out.join(RECIPE_FILE), r.text.as_bytes()).with_context(|| format!("preparing {}", out.display()))?;
+    }
+    tracing::info!(run_dir = %out.display(), recipe = recipe.as_ref().map(|r| r.name.as_str()), "training {}", args.task);
     for i in selected {
         let stage = &stages[i];
+        let (stage_cfg, recipe_budget) = recipe.as_ref().map_or((&cfg, None), |r| (&r.plans[i].cfg, r.plans[i].max_env_steps));
         let Some(episodes) = args.episodes.or(stage.episodes) else {
             bail!("stage '{}' has no episode budget: set `episodes` for it in the config or pass --episodes", stage.name);
         };
-        let req = TrainRequest { task: args.task, stage_index: i, cfg: &cfg, run_dir: &out, episodes, max_env_steps: args.max_steps, seed: args.seed, resume: args.resume, warm_start: args.warm_start.as_deref() };
+        let max_env_steps = args.max_steps.or(recipe_budget);
+        let req = TrainRequest { task: args.task, stage_index: i, cfg: stage_cfg, run_dir: &out, episodes, max_env_steps, seed: args.seed, resume: args.resume, warm_start: args.warm_start.as_deref() };
         let bar = progress_bar(episodes as u64, &stage.name);
         let summary = train_stage(&req, &mut |log, stats| {
             bar.set_position(log.episode + 1);
