@@ -1,5 +1,5 @@
 //! `skillchain eval`: the paper's evaluation protocol plus the full chain.
-use super::common::{policy_source, progress_bar, PolicySource};
+use super::common::{at_least_one, policy_source, progress_bar, PolicySource};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::eval::{evaluate, EvalRequest};
@@ -22,10 +22,10 @@ pub struct EvalArgs {
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Trials (the paper: 4).
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, value_parser = at_least_one)]
     pub trials: usize,
     /// Episodes per trial (the paper: 500).
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 500, value_parser = at_least_one)]
     pub episodes: usize,
     /// Evaluation seed (disjoint from training seeds).
     #[arg(long, default_value_t = 2024)]

@@ -1,5 +1,5 @@
 //! `skillchain render`: an animation of the chain with the trained policies (MuJoCo's renderer, offscreen).
-use super::common::{policy_source, PolicySource};
+use super::common::{at_least_one, policy_source, PolicySource};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::animation::{render_chain, RenderRequest};
@@ -27,7 +27,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
     /// Episodes to render, one after the other.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     pub episodes: usize,
     /// Frame width in pixels (at most 640).
     #[arg(long, default_value_t = 320)]

@@ -1,5 +1,5 @@
 //! `skillchain train`: train one stage or every learned stage of a task, in chain order.
-use super::common::{load_recipe, progress_bar, resolve_config};
+use super::common::{at_least_one, load_recipe, progress_bar, resolve_config};
 use anyhow::{bail, Context};
 use clap::Args;
 use skillchain_pipeline::recipe::RECIPE_FILE;
@@ -31,11 +31,11 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Episode budget per stage (default: each stage's configured budget, the paper's).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one)]
     pub episodes: Option<usize>,
     /// Environment-step budget per stage: training stops at the first episode end past it (replaces a
     /// recipe's `max_env_steps`).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: Option<u64>,
     /// Continue each stage from its checkpoint in the run directory.
     #[arg(long)]
