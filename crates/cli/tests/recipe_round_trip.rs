@@ -99,3 +99,18 @@ fn an_unknown_recipe_or_one_for_another_task_is_refused() {
     let (ok, _, stderr) = run(&["train", "door", "--recipe", "paper", "--config", &recipe.to_string_lossy()]);
     assert!(!ok && stderr.contains("--config"), "--recipe and --config exclude each other: {stderr}");
 }
+
+#[test]
+fn a_stage_ends_once_its_selection_scores_every_held_out_episode_when_asked() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The reach's box holds every state: the first selection (after 2 episodes) scores 1.0.
+    let recipe = TINY_STACK.replace("start_pool_size = 2", "start_pool_size = 2\nselect_every_episodes = 2\nselect_episodes = 3\nselect_stop_when_perfect = true");
+    let path = tmp.path().join("stop.toml");
+    std::fs::write(&path, &recipe).unwrap();
+    let out = tmp.path().join("run");
+    let (ok, stdout, stderr) = run(&["train", "stack", "--recipe", &path.to_string_lossy(), "--out", &out.to_string_lossy(), "--stage", "reach"]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let reach = summary(&out, "reach");
+    assert_eq!(reach["episodes"], 2, "stopped at the first perfect selection, not the budget of 4: {reach}");
+    assert_eq!(reach["selected"]["success_rate"], 1.0);
+}

@@ -1,10 +1,19 @@
-//! The policies we ship under policies/<task>/assisted/ load and score above a modest floor on a handful of
-//! episodes (a fast regression check; the full 4 x 500 evaluation is in RESULTS.md).
+//! The policies we ship under policies/<task>/<recipe>/ load and score above a modest floor on a handful of
+//! episodes (a fast regression check; the full 4 x 500 evaluations are in RESULTS.md).
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
 
-/// (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
+/// Paper-protocol policies: (task, stage, floor on its success rate over the smoke episodes), as below.
+const PAPER_FLOORS: &[(&str, &str, f64)] = &[
+    ("door", "reach", 0.9),
+    ("door", "grasp", 0.9),
+    ("door", "turn", 0.9),
+    ("door", "pull", 0.9),
+    ("door", "chain", 0.9),
+];
+
+/// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
 /// "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle" and "put" the scripted
 /// stages (no policy file). Floors sit at or below what the 10 smoke episodes (seed 77, one evaluation per
 /// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
@@ -58,15 +67,27 @@ fn smoke_report(dir: &std::path::Path, task: &str) -> serde_json::Value {
 }
 
 #[test]
-fn shipped_policies_load_and_score_above_a_floor() {
+fn shipped_paper_protocol_policies_load_and_score_above_a_floor() {
+    check_floors("paper", PAPER_FLOORS);
+}
+
+#[test]
+fn shipped_assisted_policies_load_and_score_above_a_floor() {
+    check_floors("assisted", FLOORS);
+}
+
+fn check_floors(recipe: &str, floors: &[(&str, &str, f64)]) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
     let mut reports: Vec<(&str, serde_json::Value)> = Vec::new();
-    for &(task, stage, floor) in FLOORS {
-        let dir = root.join(task).join("assisted");
+    for &(task, stage, floor) in floors {
+        let dir = root.join(task).join(recipe);
         let learned = !["chain", "grasp", "orient", "finish-reach", "finish-above", "realign", "recentre", "finish-handle", "put"].contains(&stage);
         assert!(!learned || dir.join(stage).join("policy.safetensors").exists(), "no shipped policy for {task}/{stage}");
         if !reports.iter().any(|(t, _)| *t == task) {
-            reports.push((task, smoke_report(&dir, task)));
+            let report = smoke_report(&dir, task);
+            let expected = if recipe == "paper" { "paper" } else { "assisted" };
+            assert_eq!(report["protocol"], expected, "{task}/{recipe}: the chain's protocol");
+            reports.push((task, report));
         }
         let report = &reports.iter().find(|(t, _)| *t == task).unwrap().1;
         let stages = report["stages"].as_array().unwrap();
@@ -75,6 +96,6 @@ fn shipped_policies_load_and_score_above_a_floor() {
         } else {
             stages.iter().find(|s| s["name"] == stage).unwrap()["mean"].as_f64().unwrap()
         };
-        assert!(rate >= floor, "{task}/{stage}: {rate} < floor {floor}");
+        assert!(rate >= floor, "{task}/{recipe}/{stage}: {rate} < floor {floor}");
     }
 }

@@ -68,6 +68,10 @@ pub struct TrainingConfig {
     pub select_episodes: usize,
     /// What a held-out episode must get through to count as a success (default `stage`).
     pub select_scope: SelectScope,
+    /// End the stage as soon as a selection evaluation scores every held-out episode (default false): no
+    /// later actor can replace it (a tie keeps the earlier one), so the shipped policy is the same as when
+    /// training on to the budget, at a fraction of the time.
+    pub select_stop_when_perfect: bool,
 }
 
 /// How far past a stage its selection evaluation runs the chain (`training.select_scope`).
@@ -106,6 +110,7 @@ impl Default for TrainingConfig {
             select_every_episodes: 0,
             select_episodes: 50,
             select_scope: SelectScope::Stage,
+            select_stop_when_perfect: false,
         }
     }
 }

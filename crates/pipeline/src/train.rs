@@ -201,7 +201,8 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let max_steps = req.max_env_steps.unwrap_or(u64::MAX);
     let over_step_budget = |t: &Trainer| t.env_steps() >= max_steps && t.at_episode_boundary();
     let mut saved_at_steps = trainer.env_steps();
-    while (trainer.episodes() as usize) < req.episodes && !over_step_budget(&trainer) && steps_to_bar.is_none() {
+    let selected_perfect = |sel: &Option<Selection>| t.select_stop_when_perfect && sel.as_ref().and_then(|s| s.best).is_some_and(|b| b.success_rate >= 1.0);
+    while (trainer.episodes() as usize) < req.episodes && !over_step_budget(&trainer) && steps_to_bar.is_none() && !selected_perfect(&selection) {
         let Some(summary) = trainer.step(&mut senv)? else { continue };
         let facts = senv.last_episode;
         stats.push(summary.episode_return, facts.success);

@@ -1,5 +1,6 @@
 //! Tasks: the four scenes (door, stack, nut-square, nut-round), their seeded resets, the paper's observations
-//! (Table 1), the task quantities rewards need, and (in `rewards`) the reward and success formulas.
+//! (Table 1), the task quantities rewards need, the reward and success formulas (`skills`, `scripted`), the default
+//! chains and the paper-protocol check (`protocol`).
 pub mod bench;
 pub mod chains;
 pub mod config;

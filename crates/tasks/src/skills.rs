@@ -100,8 +100,9 @@ pub struct AlignSkill {
 pub struct AssembleSkill {
     pub k: [f64; 3],
     pub success_sq: [f64; 3],
-    /// Offset of the target from the peg origin, m (default 0: nut centre at the peg's mid-height, i.e.
-    /// 2 cm down the peg, which is only reachable with the nut around the peg).
+    /// Offset of the target from the peg origin, m (default 0: the nut's centre at the peg body's origin,
+    /// 10 cm below the peg's top and 3 cm above the table, which is only reachable with the nut around the
+    /// peg; a nut resting flat on the table lies just below the box).
     #[serde(default)]
     pub offset: [f64; 3],
     /// Weight of the squared nut-yaw error (default 0 = paper).

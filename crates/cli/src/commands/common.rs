@@ -26,7 +26,8 @@ fn in_repo(rel: &Path) -> PathBuf {
     if rel.exists() {
         return rel.to_path_buf();
     }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("crates/cli lies two levels down");
+    repo.join(rel)
 }
 
 /// The policies shipped for a task's recipe: `policies/<task>/<recipe>`.

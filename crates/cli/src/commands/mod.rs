@@ -6,5 +6,6 @@ pub mod eval;
 pub mod export;
 pub mod plot;
 pub mod render;
+pub mod run_guard;
 pub mod tasks;
 pub mod train;

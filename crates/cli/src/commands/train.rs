@@ -1,5 +1,6 @@
 //! `skillchain train`: train one stage or every learned stage of a task, in chain order.
 use super::common::{at_least_one, load_recipe, progress_bar, resolve_config};
+use super::run_guard::check_run_dir;
 use anyhow::{bail, Context};
 use clap::Args;
 use skillchain_pipeline::recipe::RECIPE_FILE;
@@ -37,9 +38,13 @@ pub struct TrainArgs {
     /// recipe's `max_env_steps`).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: Option<u64>,
-    /// Continue each stage from its checkpoint in the run directory.
+    /// Continue each stage from its checkpoint in the run directory (the task, seed and configuration
+    /// must be the run's; episode budgets may grow).
     #[arg(long)]
     pub resume: bool,
+    /// Train into a run directory even where that overwrites trained stages or another run.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
     /// Start the stage from the actor of a trained one: a policies directory such as policies/<task>
     /// (critics fresh; keep the actor fixed for the first `sac.actor_warmup_updates` updates).
     #[arg(long, requires = "stage", value_name = "POLICIES_DIR")]
@@ -70,11 +75,14 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         },
         None => (0..stages.len()).filter(|&i| stages[i].skill.is_learned()).collect(),
     };
+    let names: Vec<&str> = selected.iter().map(|&i| stages[i].name.as_str()).collect();
+    check_run_dir(&out, args.task, args.seed, &cfg, &names, args.resume, args.force)?;
     init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
     if let Some(r) = &recipe {
         write_atomic(&out.join(RECIPE_FILE), r.text.as_bytes()).with_context(|| format!("preparing {}", out.display()))?;
     }
     tracing::info!(run_dir = %out.display(), recipe = recipe.as_ref().map(|r| r.name.as_str()), "training {}", args.task);
+    let mut summaries = Vec::with_capacity(selected.len());
     for i in selected {
         let stage = &stages[i];
         let (stage_cfg, recipe_budget) = recipe.as_ref().map_or((&cfg, None), |r| (&r.plans[i].cfg, r.plans[i].max_env_steps));
@@ -90,8 +98,8 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         })
         .with_context(|| format!("training stage '{}'", stage.name))?;
         bar.finish_and_clear();
-        println!("{}", serde_json::to_string(&summary)?);
+        summaries.push(summary);
     }
-    println!("run directory: {}", out.display());
+    println!("{}", serde_json::json!({ "run_dir": out.display().to_string(), "recipe": recipe.as_ref().map(|r| r.name.as_str()), "stages": summaries }));
     Ok(())
 }

@@ -1,0 +1,84 @@
+//! `train` never overwrites a trained stage by accident, a resume continues the same run or is refused
+//! without touching a file, and its stdout is one JSON object a script can parse.
+use std::path::Path;
+use std::process::Command;
+
+mod common;
+
+const BIN: &str = env!("CARGO_BIN_EXE_skillchain");
+
+fn train(dir: &Path, config: &str, out: &Path, extra: &[&str]) -> (bool, String, String) {
+    let path = dir.join("cfg.toml");
+    std::fs::write(&path, config).unwrap();
+    let (path, out) = (path.to_string_lossy().to_string(), out.to_string_lossy().to_string());
+    let mut args = vec!["train", "stack", "--config", &path, "--out", &out, "--seed", "5"];
+    if !extra.contains(&"--episodes") {
+        args.extend(["--episodes", "2"]);
+    }
+    args.extend_from_slice(extra);
+    let o = Command::new(BIN).args(&args).output().unwrap();
+    (o.status.success(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+/// Every file under `dir` with its bytes.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = entry.path();
+        if p.is_dir() {
+            out.extend(snapshot(&p));
+        } else {
+            out.push((p.display().to_string(), std::fs::read(&p).unwrap()));
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn training_onto_a_trained_run_is_refused_unless_forced_and_changes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let (ok, stdout, stderr) = train(tmp.path(), common::TINY, &run, &[]);
+    assert!(ok, "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).expect("stdout is one JSON object");
+    assert_eq!(report["run_dir"], run.display().to_string());
+    assert_eq!(report["stages"][0]["stage"], "reach");
+    let before = snapshot(&run);
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &[]);
+    assert!(!ok && stderr.contains("already holds a trained stage 'reach'") && stderr.contains("--resume"), "{stderr}");
+    assert_eq!(snapshot(&run), before, "a refused train writes nothing");
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &["--force"]);
+    assert!(ok, "--force overwrites on purpose: {stderr}");
+}
+
+#[test]
+fn a_resume_with_another_seed_or_setting_is_refused_naming_both_values() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    assert!(train(tmp.path(), common::TINY, &run, &[]).0);
+    let before = snapshot(&run);
+    let other_seed = ["--resume", "--seed", "6"];
+    let path = tmp.path().join("cfg.toml").to_string_lossy().to_string();
+    let o = Command::new(BIN).args(["train", "stack", "--config", &path, "--out", &run.to_string_lossy(), "--episodes", "4"]).args(other_seed).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("seed: run 5 vs now 6"), "{stderr}");
+    let (ok, _, stderr) = train(tmp.path(), &common::TINY.replace("hidden = [32, 32]", "hidden = [16, 16]"), &run, &["--resume"]);
+    assert!(!ok && stderr.contains("sac.hidden"), "{stderr}");
+    let (ok, _, stderr) = train(tmp.path(), &common::TINY.replace("horizon = 40", "horizon = 30"), &run, &["--resume"]);
+    assert!(!ok && stderr.contains("training.horizon: run 40 vs now 30"), "{stderr}");
+    std::fs::write(tmp.path().join("cfg.toml"), common::TINY).unwrap();
+    assert_eq!(snapshot(&run), before, "a refused resume writes nothing, run.json included");
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &["--resume", "--episodes", "4"]);
+    assert!(ok, "the same settings with a larger budget resume: {stderr}");
+}
+
+#[test]
+fn a_run_of_another_task_is_not_trained_over() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    assert!(train(tmp.path(), common::TINY, &run, &[]).0);
+    let o = Command::new(BIN).args(["train", "door", "--stage", "reach", "--out", &run.to_string_lossy(), "--episodes", "1"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("holds a stack run, not door"), "{stderr}");
+}
