@@ -225,9 +225,9 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
         path.to_string_lossy().to_string()
     };
     let (fixed, refreshed) = (config(0), config(2));
-    let stage_run = |config: &str, dir: &Path, episodes: &str, resume: bool| {
+    let run_stage = |stage: &str, config: &str, dir: &Path, episodes: &str, resume: bool| {
         let out = dir.to_string_lossy();
-        let mut args = vec!["train", "stack", "--stage", "reach-again", "--config", config, "--out", &out, "--seed", "5", "--episodes", episodes];
+        let mut args = vec!["train", "stack", "--stage", stage, "--config", config, "--out", &out, "--seed", "5", "--episodes", episodes];
         if resume {
             args.push("--resume");
         }
@@ -239,8 +239,9 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
         text.lines().skip(1).map(|r| r.rsplit_once(',').unwrap().0.to_string()).collect()
     };
     let (plain, whole, split) = (tmp.path().join("plain"), tmp.path().join("whole"), tmp.path().join("split"));
+    let stage_run = |config: &str, dir: &Path, episodes: &str, resume: bool| run_stage("reach-again", config, dir, episodes, resume);
     for dir in [&plain, &whole, &split] {
-        train(&fixed, dir, "2", false);
+        run_stage("reach", &fixed, dir, "2", false);
     }
     stage_run(&fixed, &plain, "6", false);
     stage_run(&refreshed, &whole, "6", false);

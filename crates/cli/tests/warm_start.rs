@@ -53,8 +53,8 @@ fn warm_start_keeps_the_source_actor_records_it_and_stops_at_the_step_budget() {
     let (ok, out) = train(&config, &again, &["--stage", "reach", "--episodes", "2", "--warm-start", &warm_s]);
     assert!(ok, "{out}");
     assert_eq!(summary(&again)["warm_start"]["env_steps"].as_u64().unwrap(), steps + src["env_steps"].as_u64().unwrap());
-    // Trained again without a warm start, the stage no longer claims one.
-    let (ok, out) = train(&config, &warm, &["--stage", "reach", "--episodes", "2"]);
+    // Trained again without a warm start (overwriting it on purpose), the stage no longer claims one.
+    let (ok, out) = train(&config, &warm, &["--stage", "reach", "--episodes", "2", "--force"]);
     assert!(ok, "{out}");
     assert!(summary(&warm).get("warm_start").is_none() && !warm.join("reach/warm_start.json").exists());
 }

@@ -13,6 +13,8 @@ pub struct EndEffector {
     /// (roll, pitch, yaw) of the tool frame: the grip-site frame turned by pi about its x axis, so that a
     /// gripper pointing straight down has roll = pitch = 0 and yaw = heading of its x axis.
     pub rpy: [f64; 3],
+    /// Grip-site linear speed, m/s (from the arm's joint velocities through the site Jacobian).
+    pub speed: f64,
 }
 
 /// A rigid body pose.
@@ -71,7 +73,9 @@ pub struct Quantities {
 pub fn end_effector(sim: &Simulation) -> EndEffector {
     let r = sim.grip_mat();
     let tool = [r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8]];
-    EndEffector { pos: sim.grip_pos(), quat: mat_to_quat(&r), rpy: mat_to_rpy(&tool) }
+    let (jac, qd) = (sim.grip_jacobian(), sim.arm_qd());
+    let speed = (0..3).map(|i| (0..qd.len()).map(|k| jac[i][k] * qd[k]).sum::<f64>().powi(2)).sum::<f64>().sqrt();
+    EndEffector { pos: sim.grip_pos(), quat: mat_to_quat(&r), rpy: mat_to_rpy(&tool), speed }
 }
 
 fn free_pose(sim: &Simulation, body: &FreeBody) -> Pose {

@@ -66,6 +66,12 @@ pub struct ReachSkill {
     /// The term is 0 with the fingers closing across that line and `k_fingers_across` along it.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub k_fingers_across: f64,
+    /// Success also requires the grip site's speed below this, m/s (our extension; default none = the
+    /// paper's Eq. 12-19, position only). A stricter criterion than the paper's: the stage then hands over
+    /// with the hand nearly at rest, which a put that only opens the gripper needs (a cube released while
+    /// the hand still moves lands beside cube B).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_speed: Option<f64>,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -195,6 +201,7 @@ impl Skill {
                 cost("k", &s.k)?;
                 cost("k_distance/k_tilt/k_fingers_across", &[s.k_distance, s.k_tilt, s.k_fingers_across])?;
                 thr("success_sq", &s.success_sq)?;
+                thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
             Skill::Turn(s) => {
@@ -273,7 +280,8 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let linear = s.k_distance * distance(&e2);
             let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
             let across = if s.k_fingers_across == 0.0 { 0.0 } else { s.k_fingers_across * fingers_along_line_cos2(q) };
-            Some((weighted(&s.k, &e2) + linear + tilt + across, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping)))
+            let still = s.success_speed.is_none_or(|max| q.ee.speed < max);
+            Some((weighted(&s.k, &e2) + linear + tilt + across, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still))
         }
         Skill::Turn(s) => {
             let Objects::Door { hinge, latch, .. } = q.objects else { return None };

@@ -7,7 +7,7 @@ use skillchain_tasks::TaskKind;
 use std::f64::consts::PI;
 
 fn ee(pos: [f64; 3], rpy: [f64; 3]) -> EndEffector {
-    EndEffector { pos, quat: [1.0, 0.0, 0.0, 0.0], rpy }
+    EndEffector { pos, quat: [1.0, 0.0, 0.0, 0.0], rpy, speed: 0.0 }
 }
 
 fn door_q(ee_pos: [f64; 3], handle: [f64; 3], hinge: f64, latch: f64) -> Quantities {
@@ -74,7 +74,7 @@ fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
         r.k_tilt = -2.0;
     }
     let stack_q = |quat: [f64; 4]| Quantities {
-        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3] },
+        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3], speed: 0.0 },
         objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.5; 3], quat: [1.0, 0.0, 0.0, 0.0] } },
         grasping: false,
         actuator_force_abs_sum: 0.0,
@@ -98,7 +98,7 @@ fn fingers_across_term_is_k_times_cos2_between_closing_axis_and_the_a_to_b_line(
     }
     // Cube B along +x from cube A; the reach is at A's centre (no position cost).
     let q = |quat: [f64; 4]| Quantities {
-        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3] },
+        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3], speed: 0.0 },
         objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.07, 0.0, 0.0], quat: [1.0, 0.0, 0.0, 0.0] } },
         grasping: false,
         actuator_force_abs_sum: 0.0,
@@ -115,6 +115,26 @@ fn fingers_across_term_is_k_times_cos2_between_closing_axis_and_the_a_to_b_line(
         r.k_fingers_across = 0.1;
     }
     assert!(s.validate().unwrap_err().contains("k_fingers_across"), "a positive weight is refused");
+}
+
+#[test]
+fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
+    let mut s = skill(TaskKind::Stack, "reach");
+    if let Skill::Reach(r) = &mut s {
+        r.success_speed = Some(0.05);
+    }
+    let q = |speed: f64| Quantities {
+        ee: EndEffector { pos: [0.0; 3], quat: [0.0, 1.0, 0.0, 0.0], rpy: [0.0; 3], speed },
+        objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.5; 3], quat: [1.0, 0.0, 0.0, 0.0] } },
+        grasping: false,
+        actuator_force_abs_sum: 0.0,
+    };
+    assert!(evaluate(&s, &q(0.049)).unwrap().1, "in the box and slow");
+    assert!(!evaluate(&s, &q(0.051)).unwrap().1, "in the box but moving");
+    if let Skill::Reach(r) = &mut s {
+        r.success_speed = Some(0.0);
+    }
+    assert!(s.validate().unwrap_err().contains("success_speed"));
 }
 
 #[test]
