@@ -82,3 +82,17 @@ fn a_run_of_another_task_is_not_trained_over() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && stderr.contains("holds a stack run, not door"), "{stderr}");
 }
+
+#[test]
+fn a_render_that_fails_leaves_an_existing_animation_intact() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (out, empty) = (tmp.path().join("door.gif"), tmp.path().join("no-policies"));
+    std::fs::create_dir_all(&empty).unwrap();
+    std::fs::write(&out, b"an earlier animation").unwrap();
+    // No policy for the first stage: nothing to render, after the output was opened.
+    let o = Command::new(BIN).args(["render", "door", "--policies", &empty.to_string_lossy(), "--out", &out.to_string_lossy()]).output().unwrap();
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read(&out).unwrap(), b"an earlier animation", "{}", String::from_utf8_lossy(&o.stderr));
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(leftovers.len(), 2, "no temporary file is left behind: {leftovers:?}");
+}

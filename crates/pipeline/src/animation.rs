@@ -161,7 +161,10 @@ fn open_sink(path: &Path, width: i32, height: i32, fps: f64) -> Result<Box<dyn F
                 .arg(path)
                 .stdin(std::process::Stdio::piped())
                 .spawn()
-                .map_err(|_| AnimationError::Format(path.display().to_string()))?;
+                .map_err(|e| match e.kind() {
+                    std::io::ErrorKind::NotFound => write_err("writing .mp4 needs ffmpeg, which is not installed (`apt-get install ffmpeg`); or write a .gif".into()),
+                    _ => write_err(format!("cannot start ffmpeg: {e}")),
+                })?;
             Ok(Box::new(FfmpegSink { child }))
         }
         _ => Err(AnimationError::Format(path.display().to_string())),
@@ -188,7 +191,10 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut renderer = OffscreenRenderer::new(env.sim().model(), req.width, req.height, "front")?;
     let fps = 20.0 / req.frame_every.max(1) as f64;
-    let mut sink = open_sink(out, req.width, req.height, fps)?;
+    // Frames go to a temporary file beside `out`, renamed over it only when the animation is complete: a
+    // failed render leaves an existing file as it was.
+    let tmp = temporary_path(out);
+    let mut sink = open_sink(&tmp, req.width, req.height, fps).map_err(|e| rename_in_error(e, &tmp, out))?;
     let (mut frames, mut chain_success, mut failure) = (0, Vec::new(), None::<String>);
     for e in 0..req.episodes {
         env.reset(eval_seed(req.seed, 0, e));
@@ -206,9 +212,28 @@ pub fn render_chain(req: &RenderRequest<'_>, out: &Path) -> Result<RenderSummary
         chain_success.push(run.passed(stages, stages.len()));
     }
     let write_err = |message: String| AnimationError::Write { path: out.display().to_string(), message };
-    if let Some(message) = failure {
-        return Err(write_err(message));
+    let finished = match failure {
+        Some(message) => Err(write_err(message)),
+        None => sink.finish().map_err(write_err).and_then(|()| std::fs::rename(&tmp, out).map_err(|e| write_err(e.to_string()))),
+    };
+    if finished.is_err() {
+        let _ = std::fs::remove_file(&tmp);
     }
-    sink.finish().map_err(write_err)?;
-    Ok(RenderSummary { frames, chain_success })
+    finished.map(|()| RenderSummary { frames, chain_success })
+}
+
+/// `dir/.name.tmp.ext` for `dir/name.ext` (the extension kept: ffmpeg picks the format from it).
+fn temporary_path(out: &Path) -> std::path::PathBuf {
+    let name = out.file_name().map_or_else(|| "animation".into(), |n| n.to_string_lossy().into_owned());
+    let ext = out.extension().map_or_else(String::new, |e| format!(".{}", e.to_string_lossy()));
+    out.with_file_name(format!(".{name}.tmp{ext}"))
+}
+
+/// An error about the temporary file, reported with the path the user gave.
+fn rename_in_error(e: AnimationError, tmp: &Path, out: &Path) -> AnimationError {
+    match e {
+        AnimationError::Write { message, .. } => AnimationError::Write { path: out.display().to_string(), message: message.replace(&tmp.display().to_string(), &out.display().to_string()) },
+        AnimationError::Format(_) => AnimationError::Format(out.display().to_string()),
+        other => other,
+    }
 }
