@@ -115,6 +115,12 @@ pub enum CheckpointError {
         /// What is wrong.
         reason: String,
     },
+    /// A tensor holds NaN or an infinity (a damaged file; training never writes one).
+    #[error("tensor `{name}` holds a non-finite value (NaN or infinity): the file is damaged")]
+    NonFinite {
+        /// Tensor name.
+        name: String,
+    },
     /// A required tensor is absent.
     #[error("checkpoint lacks tensor `{name}`")]
     MissingTensor {

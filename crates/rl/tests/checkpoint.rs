@@ -155,4 +155,16 @@ fn exported_policy_reproduces_the_actor_and_rejects_damage() {
         Err(CheckpointError::ShapeMismatch { name, expected, .. }) => assert_eq!((name.as_str(), expected), ("actor.layer2.weight", vec![16, 4])),
         other => panic!("expected ShapeMismatch, got {other:?}"),
     }
+    // A NaN in a bias (the right shape and size) is refused, naming the tensor.
+    rewrite(&path, &bytes, |n, s, d| {
+        let mut d = d.to_vec();
+        if n == "actor.layer1.bias" {
+            d[4..8].copy_from_slice(&f32::NAN.to_le_bytes());
+        }
+        Some((s.to_vec(), d))
+    });
+    match Policy::load(&path, 0) {
+        Err(e @ CheckpointError::NonFinite { .. }) => assert!(e.to_string().contains("actor.layer1.bias"), "{e}"),
+        other => panic!("expected NonFinite, got {other:?}"),
+    }
 }

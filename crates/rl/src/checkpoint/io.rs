@@ -192,8 +192,12 @@ impl<'a> TensorReader<'a> {
     pub fn net_into(&self, prefix: &str, shape: &MlpShape, flat: &mut [f32]) -> Result<(), CheckpointError> {
         for l in 0..shape.n_layers() {
             let (i, o) = (shape.dims()[l], shape.dims()[l + 1]);
-            self.f32_into(&format!("{prefix}.layer{l}.weight"), &[i, o], &mut flat[shape.weight_range(l)])?;
-            self.f32_into(&format!("{prefix}.layer{l}.bias"), &[o], &mut flat[shape.bias_range(l)])?;
+            for (name, dims, range) in [(format!("{prefix}.layer{l}.weight"), vec![i, o], shape.weight_range(l)), (format!("{prefix}.layer{l}.bias"), vec![o], shape.bias_range(l))] {
+                self.f32_into(&name, &dims, &mut flat[range.clone()])?;
+                if !flat[range].iter().all(|v| v.is_finite()) {
+                    return Err(CheckpointError::NonFinite { name });
+                }
+            }
         }
         Ok(())
     }
