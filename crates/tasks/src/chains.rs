@@ -106,7 +106,7 @@ fn paper_budget(name: &str, skill: &Skill) -> Option<usize> {
 }
 
 fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3], require_grasp: bool) -> Skill {
-    Skill::Reach(ReachSkill { target, offset, k, success_sq, require_grasp, k_distance: 0.0, k_tilt: 0.0, k_fingers_across: 0.0, success_speed: None })
+    Skill::Reach(ReachSkill { target, offset, k, success_sq, require_grasp, k_distance: 0.0, k_tilt: 0.0, success_speed: None })
 }
 
 fn grasp() -> Skill {

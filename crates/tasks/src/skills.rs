@@ -59,23 +59,12 @@ pub struct ReachSkill {
     /// position only; a stack reach that arrives 20-50 deg tilted squeezes the cube against the hand.
     #[serde(default)]
     pub k_tilt: f64,
-    /// Weight of an added term `k_fingers_across * cos^2(phi)`, phi = angle between the fingers' horizontal
-    /// closing axis and the horizontal line from cube A to cube B (our extension, stack only; default 0 =
-    /// the paper's Eq. 9). The paper's reach rewards position only; with the cubes as close as the
-    /// placement allows (6.4 cm between centres) a hand descending with a finger toward B lands it on B.
-    /// The term is 0 with the fingers closing across that line and `k_fingers_across` along it.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub k_fingers_across: f64,
     /// Success also requires the grip site's speed below this, m/s (our extension; default none = the
     /// paper's Eq. 12-19, position only). A stricter criterion than the paper's: the stage then hands over
     /// with the hand nearly at rest, which a put that only opens the gripper needs (a cube released while
     /// the hand still moves lands beside cube B).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub success_speed: Option<f64>,
-}
-
-fn is_zero(x: &f64) -> bool {
-    *x == 0.0
 }
 
 /// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
@@ -199,7 +188,7 @@ impl Skill {
         match self {
             Skill::Reach(s) => {
                 cost("k", &s.k)?;
-                cost("k_distance/k_tilt/k_fingers_across", &[s.k_distance, s.k_tilt, s.k_fingers_across])?;
+                cost("k_distance/k_tilt", &[s.k_distance, s.k_tilt])?;
                 thr("success_sq", &s.success_sq)?;
                 thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
@@ -279,9 +268,8 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let e2 = sq_errors(&q.ee.pos, &t);
             let linear = s.k_distance * distance(&e2);
             let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
-            let across = if s.k_fingers_across == 0.0 { 0.0 } else { s.k_fingers_across * fingers_along_line_cos2(q) };
             let still = s.success_speed.is_none_or(|max| q.ee.speed < max);
-            Some((weighted(&s.k, &e2) + linear + tilt + across, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still))
+            Some((weighted(&s.k, &e2) + linear + tilt, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still))
         }
         Skill::Turn(s) => {
             let Objects::Door { hinge, latch, .. } = q.objects else { return None };
@@ -315,22 +303,6 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
 pub fn align_errors_sq(q: &Quantities) -> Option<[f64; 2]> {
     let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
     Some([(q.ee.rpy[1] - nut_rpy[1]).powi(2), wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2)])
-}
-
-/// cos^2 of the angle between the fingers' closing axis (the grip site's y axis) and the line from cube A to
-/// cube B, both projected on the horizontal plane: 1 with the fingers closing toward B, 0 across the line;
-/// 0 outside the stack or with a degenerate projection.
-pub fn fingers_along_line_cos2(q: &Quantities) -> f64 {
-    let Objects::Stack { block, base } = &q.objects else { return 0.0 };
-    let [w, x, y, z] = q.ee.quat;
-    // The grip site's y axis in world coordinates: (R01, R11) of the rotation matrix.
-    let axis = [2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z)];
-    let line = [base.pos[0] - block.pos[0], base.pos[1] - block.pos[1]];
-    let norms = (axis[0].hypot(axis[1])) * line[0].hypot(line[1]);
-    if norms < 1e-9 {
-        return 0.0;
-    }
-    ((axis[0] * line[0] + axis[1] * line[1]) / norms).powi(2)
 }
 
 /// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,

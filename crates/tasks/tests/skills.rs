@@ -91,33 +91,6 @@ fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
 }
 
 #[test]
-fn fingers_across_term_is_k_times_cos2_between_closing_axis_and_the_a_to_b_line() {
-    let mut s = skill(TaskKind::Stack, "reach");
-    if let Skill::Reach(r) = &mut s {
-        r.k_fingers_across = -0.5;
-    }
-    // Cube B along +x from cube A; the reach is at A's centre (no position cost).
-    let q = |quat: [f64; 4]| Quantities {
-        ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3], speed: 0.0 },
-        objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.07, 0.0, 0.0], quat: [1.0, 0.0, 0.0, 0.0] } },
-        grasping: false,
-        actuator_force_abs_sum: 0.0,
-    };
-    // Identity: the grip site's y axis is world +y, across the line: no cost.
-    assert_relative_eq!(evaluate(&s, &q([1.0, 0.0, 0.0, 0.0])).unwrap().0, 0.0, epsilon = 1e-12);
-    // A quarter turn about z: the y axis along -x, on the line: cos^2 = 1, cost -0.5.
-    let (c, h) = ((PI / 4.0).cos(), (PI / 4.0).sin());
-    assert_relative_eq!(evaluate(&s, &q([c, 0.0, 0.0, h])).unwrap().0, -0.5, epsilon = 1e-12);
-    // 60 deg about z: y axis at 150 deg from +x, cos^2 = 3/4, cost -0.375.
-    let (c, h) = ((PI / 6.0).cos(), (PI / 6.0).sin());
-    assert_relative_eq!(evaluate(&s, &q([c, 0.0, 0.0, h])).unwrap().0, -0.375, epsilon = 1e-12);
-    if let Skill::Reach(r) = &mut s {
-        r.k_fingers_across = 0.1;
-    }
-    assert!(s.validate().unwrap_err().contains("k_fingers_across"), "a positive weight is refused");
-}
-
-#[test]
 fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
     let mut s = skill(TaskKind::Stack, "reach");
     if let Skill::Reach(r) = &mut s {
