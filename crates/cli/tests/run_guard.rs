@@ -96,3 +96,23 @@ fn a_render_that_fails_leaves_an_existing_animation_intact() {
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().flatten().map(|e| e.file_name()).collect();
     assert_eq!(leftovers.len(), 2, "no temporary file is left behind: {leftovers:?}");
 }
+
+#[test]
+fn zero_counts_are_refused_with_exit_code_2_and_nothing_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run").to_string_lossy().to_string();
+    let cases: [&[&str]; 5] = [
+        &["eval", "door", "--episodes", "0"],
+        &["eval", "door", "--trials", "0"],
+        &["train", "door", "--episodes", "0", "--out", &out],
+        &["train", "door", "--max-steps", "0", "--out", &out],
+        &["render", "door", "--episodes", "0", "--out", &out],
+    ];
+    for args in cases {
+        let o = Command::new(BIN).args(args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("0"), "{args:?} names the value: {stderr}");
+    }
+    assert!(!tmp.path().join("run").exists(), "no run directory was made");
+}
