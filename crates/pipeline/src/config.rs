@@ -225,8 +225,14 @@ impl RunConfig {
         if t.start_pool_size == 0 || t.start_pool_max_attempts_per_state == 0 {
             return Err(invalid("training.start_pool_size", "pool size and attempts must be at least 1"));
         }
-        if t.checkpoint_every_episodes == 0 || t.early_stop_window == 0 {
-            return Err(invalid("training.checkpoint_every_episodes", "intervals must be at least 1"));
+        if t.checkpoint_every_episodes == 0 {
+            return Err(invalid("training.checkpoint_every_episodes", "must be at least 1"));
+        }
+        if t.early_stop_window == 0 {
+            return Err(invalid("training.early_stop_window", "must be at least 1"));
+        }
+        if !(t.early_stop_success.is_finite() && t.early_stop_success > 0.0) {
+            return Err(invalid("training.early_stop_success", "must be a finite rate > 0 (above 1 turns early stopping off)"));
         }
         if !t.select_every_episodes.is_multiple_of(t.checkpoint_every_episodes) || (t.select_every_episodes > 0 && t.select_episodes == 0) {
             return Err(invalid("training.select_every_episodes", "must be a multiple of checkpoint_every_episodes, with select_episodes >= 1"));
