@@ -116,3 +116,13 @@ fn zero_counts_are_refused_with_exit_code_2_and_nothing_written() {
     }
     assert!(!tmp.path().join("run").exists(), "no run directory was made");
 }
+
+#[test]
+fn export_xml_names_the_path_and_the_os_cause() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("missing-dir").join("door.xml");
+    let o = Command::new(BIN).args(["export-xml", "door", "--out", &out.to_string_lossy()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains(&*out.to_string_lossy()) && stderr.contains("No such file or directory"), "{stderr}");
+    assert!(!stderr.contains("File not found"), "MuJoCo's generic message is replaced: {stderr}");
+}

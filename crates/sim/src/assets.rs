@@ -44,6 +44,12 @@ pub fn export_scene(scene_file: &str, files: &[MjcfFile], out: &std::path::Path)
     let model = compile_scene(scene_file, files)?;
     let io_err = |source| SimError::Io { path: out.display().to_string(), source };
     let tmp = out.with_extension("xml.tmp");
-    model.save_last_xml(&tmp).map_err(|e| io_err(std::io::Error::other(e.to_string())))?;
-    std::fs::rename(&tmp, out).map_err(io_err)
+    // Opened here first so that a missing directory or a permission problem is reported with the OS's
+    // own reason (MuJoCo's writer only says "File not found").
+    std::fs::File::create(&tmp).map_err(io_err)?;
+    let saved = model.save_last_xml(&tmp).map_err(|e| io_err(std::io::Error::other(e.to_string()))).and_then(|()| std::fs::rename(&tmp, out).map_err(io_err));
+    if saved.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    saved
 }
