@@ -35,11 +35,16 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
         bail!("no <stage>/train.csv found in {:?}", args.runs);
     }
     let out = args.out.clone().unwrap_or_else(|| args.runs[0].clone());
-    std::fs::create_dir_all(&out)?;
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create the output directory {}", out.display()))?;
     for (stage, runs) in &by_stage {
         let series: Vec<Series<'_>> = runs.iter().map(|(label, rows)| Series { label: label.clone(), rows }).collect();
         let path = out.join(format!("{stage}.png"));
-        plot_curves(&path, &format!("stage '{stage}'"), &series).map_err(|e| anyhow::anyhow!("{e}"))?;
+        // Write-probe first so that an unwritable place is reported with the OS's reason, not the
+        // bitmap backend's internal error.
+        let probe = path.with_extension("probe");
+        std::fs::write(&probe, b"").with_context(|| format!("cannot write {}", path.display()))?;
+        let _ = std::fs::remove_file(&probe);
+        plot_curves(&path, &format!("stage '{stage}'"), &series).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         println!("{}", path.display());
     }
     Ok(())
