@@ -11,6 +11,13 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("door", "turn", 0.9),
     ("door", "pull", 0.9),
     ("door", "chain", 0.9),
+    // Seed 3 of the stack's paper recipe, below the paper's tables (4 x 500: chain 84.90 %); the smoke
+    // episodes score reach 0.9, grasp 1.0, reach-over 1.0, put 0.89, chain 0.8.
+    ("stack", "reach", 0.8),
+    ("stack", "grasp", 0.9),
+    ("stack", "reach-over", 0.9),
+    ("stack", "put", 0.8),
+    ("stack", "chain", 0.7),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
