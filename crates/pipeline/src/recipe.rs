@@ -122,7 +122,8 @@ impl Recipe {
                     merge_into(table.entry(key).or_insert_with(|| Value::Table(Table::new())), t);
                 }
             }
-            plans.push(StagePlan { cfg: run_config(table).map_err(config)?, max_env_steps });
+            // Validated once below, after the hand-over settings are written into its chain.
+            plans.push(StagePlan { cfg: parse_config(table).map_err(config)?, max_env_steps });
         }
         hand_over_settings_into_chain(&mut base, &mut plans, task);
         for plan in &plans {
@@ -175,9 +176,13 @@ fn stage_budget(ov: &Table) -> Result<Option<u64>, String> {
 }
 
 fn run_config(table: Table) -> Result<RunConfig, ConfigError> {
-    let cfg: RunConfig = Value::Table(table).try_into().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<recipe>".into(), message: e.to_string() })?;
+    let cfg = parse_config(table)?;
     cfg.validate()?;
     Ok(cfg)
+}
+
+fn parse_config(table: Table) -> Result<RunConfig, ConfigError> {
+    Value::Table(table).try_into().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<recipe>".into(), message: e.to_string() })
 }
 
 /// Merges `patch` into `dst` key by key: tables recursively, any other value replaced.
