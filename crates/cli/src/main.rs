@@ -37,6 +37,7 @@ fn main() -> anyhow::Result<()> {
     tracing_subscriber::fmt()
         .with_env_filter(EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")))
         .with_writer(std::io::stderr)
+        .with_ansi(commands::common::colour_allowed())
         .init();
     match Cli::parse().command {
         Command::Train(args) => commands::train::run(&args),

@@ -144,8 +144,8 @@ fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
     // A success box every state is in, with full-length episodes so that updates run: the first
     // evaluation (episode 2) scores 1.0 and later ties do not replace it, so the shipped policy is episode
     // 2's actor, not the last one.
-    let select = "early_stop_success = 1.01\nterminate_on_success = false\nselect_every_episodes = 2\nselect_episodes = 3";
-    let config = TINY.replace("early_stop_success = 1.01", select)
+    let select = "terminate_on_success = false\nselect_every_episodes = 2\nselect_episodes = 3";
+    let config = TINY.replace("early_stop_window = 50", select)
         .replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]");
     let path = tmp.path().join("select.toml");
     std::fs::write(&path, config).unwrap();
@@ -157,7 +157,7 @@ fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
     assert_eq!(summary["selected"]["success_rate"], 1.0);
     assert!(read("policy.safetensors") == read("best_policy.safetensors"), "the best actor is shipped");
     assert!(read("policy.safetensors") != read("final_policy.safetensors"), "the last actor is kept apart");
-    let bad = TINY.replace("early_stop_success = 1.01", "early_stop_success = 1.01\nselect_every_episodes = 3");
+    let bad = TINY.replace("early_stop_window = 50", "select_every_episodes = 3");
     std::fs::write(&path, bad).unwrap();
     let (ok, _, stderr) = run(&["train", "stack", "--config", &path.to_string_lossy(), "--out", &tmp.path().join("bad").to_string_lossy()]);
     assert!(!ok && stderr.contains("select_every_episodes"), "{stderr}");
@@ -170,8 +170,8 @@ fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
     // hand far above the cube: scored alone it succeeds, scored through the grasp that follows it fails.
     let grasp = "\n[[chains.stack]]\nname = \"grasp\"\ngripper = \"closed\"\n[chains.stack.skill]\nkind = \"grasp\"\nclose_steps = 10\n";
     let rate_with = |scope: &str| {
-        let select = format!("early_stop_success = 1.01\nselect_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"{scope}\"");
-        let config = TINY.replace("early_stop_success = 1.01", &select).replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]") + grasp;
+        let select = format!("select_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"{scope}\"");
+        let config = TINY.replace("early_stop_window = 50", &select).replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]") + grasp;
         let path = tmp.path().join(format!("scope_{scope}.toml"));
         std::fs::write(&path, config).unwrap();
         let run_dir = tmp.path().join(format!("run_{scope}"));
@@ -187,9 +187,9 @@ fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
 fn selection_scope_chain_needs_the_later_stages_policies_and_says_which() {
     let tmp = tempfile::tempdir().unwrap();
     let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 2\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
-    let select = "early_stop_success = 1.01\nselect_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"chain\"";
+    let select = "select_every_episodes = 2\nselect_episodes = 3\nselect_scope = \"chain\"";
     let path = tmp.path().join("chain.toml");
-    std::fs::write(&path, TINY.replace("early_stop_success = 1.01", select) + later).unwrap();
+    std::fs::write(&path, TINY.replace("early_stop_window = 50", select) + later).unwrap();
     let out = tmp.path().join("run").to_string_lossy().to_string();
     let (ok, _, stderr) = run(&["train", "stack", "--stage", "reach", "--config", &path.to_string_lossy(), "--out", &out, "--episodes", "2"]);
     assert!(!ok && stderr.contains("reach-again"), "{stderr}");
@@ -198,11 +198,11 @@ fn selection_scope_chain_needs_the_later_stages_policies_and_says_which() {
 #[test]
 fn a_run_resumed_into_selection_considers_the_actor_it_starts_from() {
     let tmp = tempfile::tempdir().unwrap();
-    let (plain, select) = ("early_stop_success = 1.01", "early_stop_success = 1.01\nselect_every_episodes = 4\nselect_episodes = 3");
+    let (plain, select) = ("early_stop_window = 50", "select_every_episodes = 4\nselect_episodes = 3");
     let always = |c: String| c.replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]");
     let (first, second) = (tmp.path().join("plain.toml"), tmp.path().join("select.toml"));
-    std::fs::write(&first, always(TINY.replace("early_stop_success = 1.01", plain))).unwrap();
-    std::fs::write(&second, always(TINY.replace("early_stop_success = 1.01", select))).unwrap();
+    std::fs::write(&first, always(TINY.replace("early_stop_window = 50", plain))).unwrap();
+    std::fs::write(&second, always(TINY.replace("early_stop_window = 50", select))).unwrap();
     let run_dir = tmp.path().join("run");
     train(&first.to_string_lossy(), &run_dir, "2", false);
     train(&second.to_string_lossy(), &run_dir, "4", true);
@@ -218,8 +218,8 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
     // states, rebuilt every 2 episodes from a fresh reset stream when refreshing.
     let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 6\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"base-block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
     let config = |refresh: usize| {
-        let training = format!("early_stop_success = 1.01\nstart_pool_size = 3\nstart_pool_refresh_episodes = {refresh}");
-        let text = TINY.replacen("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]", 1).replace("early_stop_success = 1.01", &training) + later;
+        let training = format!("start_pool_size = 3\nstart_pool_refresh_episodes = {refresh}");
+        let text = TINY.replacen("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]", 1).replace("early_stop_window = 50", &training) + later;
         let path = tmp.path().join(format!("refresh_{refresh}.toml"));
         std::fs::write(&path, text).unwrap();
         path.to_string_lossy().to_string()

@@ -19,7 +19,6 @@ buffer_size = 10000
 [training]
 horizon = 30
 checkpoint_every_episodes = 2
-early_stop_success = 1.01
 start_pool_size = 2
 [[stages]]
 name = "reach"

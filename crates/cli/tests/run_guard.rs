@@ -44,6 +44,7 @@ fn training_onto_a_trained_run_is_refused_unless_forced_and_changes_nothing() {
     let report: serde_json::Value = serde_json::from_str(stdout.trim()).expect("stdout is one JSON object");
     assert_eq!(report["run_dir"], run.display().to_string());
     assert_eq!(report["stages"][0]["stage"], "reach");
+    assert!(!stderr.contains('\x1b'), "no colour codes when stderr is not a terminal: {stderr}");
     let before = snapshot(&run);
     let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &[]);
     assert!(!ok && stderr.contains("already holds a trained stage 'reach'") && stderr.contains("--resume"), "{stderr}");
@@ -101,12 +102,17 @@ fn a_render_that_fails_leaves_an_existing_animation_intact() {
 fn zero_counts_are_refused_with_exit_code_2_and_nothing_written() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run").to_string_lossy().to_string();
-    let cases: [&[&str]; 5] = [
+    let cases: [&[&str]; 10] = [
         &["eval", "door", "--episodes", "0"],
         &["eval", "door", "--trials", "0"],
         &["train", "door", "--episodes", "0", "--out", &out],
         &["train", "door", "--max-steps", "0", "--out", &out],
         &["render", "door", "--episodes", "0", "--out", &out],
+        &["render", "door", "--frame-every", "0", "--out", &out],
+        &["bench", "env", "--task", "door", "--steps", "0"],
+        &["bench", "sac", "--updates", "0"],
+        &["bench", "sac", "--batch", "0"],
+        &["bench", "sac", "--hidden", "0"],
     ];
     for args in cases {
         let o = Command::new(BIN).args(args).output().unwrap();
@@ -125,4 +131,20 @@ fn export_xml_names_the_path_and_the_os_cause() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && stderr.contains(&*out.to_string_lossy()) && stderr.contains("No such file or directory"), "{stderr}");
     assert!(!stderr.contains("File not found"), "MuJoCo's generic message is replaced: {stderr}");
+}
+
+#[test]
+fn a_learner_larger_than_the_memory_is_refused_before_any_file_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (edit, key) in [("hidden = [32, 32]", "hidden = [100000, 100000]"), ("buffer_size = 10000", "buffer_size = 100000000000")] {
+        let config = common::TINY.replace(edit, key);
+        let run = tmp.path().join("big");
+        let (ok, _, stderr) = train(tmp.path(), &config, &run, &[]);
+        let name = if key.starts_with("hidden") { "sac.hidden" } else { "sac.buffer_size" };
+        assert!(!ok && stderr.contains(name) && stderr.contains("GiB available"), "{stderr}");
+        assert!(!run.exists(), "no run directory is made");
+        let o = Command::new(BIN).args(["config", "--check", &tmp.path().join("cfg.toml").to_string_lossy()]).output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && stderr.contains(name), "config --check estimates memory too: {stderr}");
+    }
 }

@@ -54,9 +54,11 @@ pub struct TrainingConfig {
     /// per 200 MB to write), so a stage whose episodes end early on success would otherwise spend much of
     /// its wall-clock saving; where checkpoints fall does not change what is learned.
     pub checkpoint_min_env_steps: u64,
-    /// Stop a stage early once the moving success rate over `early_stop_window` episodes reaches this
-    /// (default 0.99; 1.01 disables early stopping).
-    pub early_stop_success: f64,
+    /// Stop a stage early once the moving success rate over `early_stop_window` episodes reaches this rate,
+    /// in (0, 1] (our extension; default absent = no early stop: the stage trains to its budget, as in the
+    /// paper).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub early_stop_success: Option<f64>,
     /// Window of the moving success rate and of the plotted moving-average reward (default 50).
     pub early_stop_window: usize,
     /// Every this many episodes (at a checkpoint), evaluate the actor with its mean action from
@@ -105,7 +107,7 @@ impl Default for TrainingConfig {
             start_pool_refresh_episodes: 0,
             checkpoint_every_episodes: 20,
             checkpoint_min_env_steps: 0,
-            early_stop_success: 0.99,
+            early_stop_success: None,
             early_stop_window: 50,
             select_every_episodes: 0,
             select_episodes: 50,
@@ -231,8 +233,8 @@ impl RunConfig {
         if t.early_stop_window == 0 {
             return Err(invalid("training.early_stop_window", "must be at least 1"));
         }
-        if !(t.early_stop_success.is_finite() && t.early_stop_success > 0.0) {
-            return Err(invalid("training.early_stop_success", "must be a finite rate > 0 (above 1 turns early stopping off)"));
+        if t.early_stop_success.is_some_and(|r| !(r > 0.0 && r <= 1.0)) {
+            return Err(invalid("training.early_stop_success", "must be a rate in (0, 1]; leave it out to train to the budget"));
         }
         if !t.select_every_episodes.is_multiple_of(t.checkpoint_every_episodes) || (t.select_every_episodes > 0 && t.select_episodes == 0) {
             return Err(invalid("training.select_every_episodes", "must be a multiple of checkpoint_every_episodes, with select_episodes >= 1"));

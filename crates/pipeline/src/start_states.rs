@@ -40,6 +40,9 @@ pub struct PoolSpec {
     pub seed: u64,
 }
 
+/// Interval of the progress lines while a pool is built.
+const POOL_PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(10);
+
 /// Builds a pool of `spec.size` start states for stage `spec.stage_index` by running the stages before it.
 /// Stage 0 needs no pool (it starts from fresh resets); this returns an empty pool for it.
 ///
@@ -53,7 +56,12 @@ pub fn build_pool(env: &mut TaskEnv, stages: &[StageConfig], policies: &mut Chai
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let limit = size * max_attempts_per_state;
+    let mut last_line = std::time::Instant::now();
     while pool.states.len() < size {
+        if last_line.elapsed() >= POOL_PROGRESS_EVERY {
+            last_line = std::time::Instant::now();
+            tracing::info!(stage_index, states = pool.states.len(), of = size, attempts = pool.attempts, "building the start-state pool");
+        }
         if pool.attempts >= limit {
             return Err(PoolError::TooFewSuccesses { got: pool.states.len(), wanted: size, attempts: pool.attempts });
         }

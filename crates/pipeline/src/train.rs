@@ -197,7 +197,8 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let mut stats = MovingStats::from_rows(&rows, t.early_stop_window);
     let wall_before = rows.last().map_or(0.0, |r| r.wall_s);
     let clock = Instant::now();
-    let mut steps_to_bar = rows.iter().find(|r| r.success_rate >= t.early_stop_success).map(|r| r.env_steps);
+    let reached_bar = |rate: f64| t.early_stop_success.is_some_and(|bar| rate >= bar);
+    let mut steps_to_bar = rows.iter().find(|r| reached_bar(r.success_rate)).map(|r| r.env_steps);
     let max_steps = req.max_env_steps.unwrap_or(u64::MAX);
     let over_step_budget = |t: &Trainer| t.env_steps() >= max_steps && t.at_episode_boundary();
     let mut saved_at_steps = trainer.env_steps();
@@ -209,7 +210,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         let log = EpisodeLog::new(&summary, facts, &stats, wall_before + clock.elapsed().as_secs_f64());
         progress(&log, &stats);
         rows.push(log);
-        if steps_to_bar.is_none() && stats.full() && stats.success_rate() >= t.early_stop_success {
+        if steps_to_bar.is_none() && stats.full() && reached_bar(stats.success_rate()) {
             steps_to_bar = Some(summary.env_steps);
         }
         let episodes = trainer.episodes() as usize;

@@ -113,6 +113,9 @@ fn invalid_configs_name_the_key() {
         ("[training]\nearly_stop_window = 0\n", "training.early_stop_window"),
         ("[training]\nearly_stop_success = nan\n", "training.early_stop_success"),
         ("[training]\nearly_stop_success = -0.5\n", "training.early_stop_success"),
+        ("[training]\nearly_stop_success = 2.0\n", "training.early_stop_success"),
+        ("[training]\nearly_stop_success = 1.01\n", "leave it out"),
+        ("[training]\nearly_stop_success = 0.0\n", "(0, 1]"),
         ("[[chains.door]]\nname = \"reach\"\n[chains.door.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [-1.0, -1.0, -1.0]\nsuccess_sq = [1e-4, 1e-4, 1e-4]\n", "skill does not apply"),
         ("[[chains.stack]]\nname = \"reach\"\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [1.0, -1.0, -1.0]\nsuccess_sq = [1e-4, 1e-4, 1e-4]\n", "k must be finite and <= 0"),
     ];

@@ -117,7 +117,43 @@ fn check_lr(field: &'static str, value: f64) -> Result<(), ConfigError> {
     }
 }
 
+/// Estimated memory of a SAC learner, bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// Replay buffer: observation, next observation, action, reward and terminal flag per transition (f32).
+    pub replay_buffer: u128,
+    /// Actor, twin critics and their targets, with gradients and Adam's two moments, and one minibatch's
+    /// activations.
+    pub networks: u128,
+}
+
+impl MemoryEstimate {
+    pub fn total(&self) -> u128 {
+        self.replay_buffer + self.networks
+    }
+}
+
 impl SacConfig {
+    /// The memory this learner allocates for `obs_dim`-sized observations and `act_dim`-sized actions, in
+    /// exact integer arithmetic (absurd sizes do not overflow).
+    pub fn memory_estimate(&self, obs_dim: usize, act_dim: usize) -> MemoryEstimate {
+        const F32: u128 = 4;
+        let row = 2 * obs_dim as u128 + act_dim as u128 + 2;
+        let replay_buffer = self.buffer_size as u128 * row * F32;
+        let params = |input: usize, output: usize| -> u128 {
+            let dims: Vec<u128> = std::iter::once(input).chain(self.hidden.iter().copied()).chain(std::iter::once(output)).map(|d| d as u128).collect();
+            dims.windows(2).map(|w| w[0] * w[1] + w[1]).sum()
+        };
+        let actor = params(obs_dim, 2 * act_dim);
+        let critic = params(obs_dim + act_dim, 1);
+        // Trained nets carry parameters, gradients and two Adam moments; the two target critics only parameters.
+        let weights = 4 * (actor + 2 * critic) + 2 * critic;
+        // Forward outputs and backward deltas of every layer for one minibatch, for the actor and both critics.
+        let width: u128 = self.hidden.iter().map(|&h| h as u128).sum::<u128>() + obs_dim as u128 + 2 * act_dim as u128;
+        let activations = 3 * 2 * self.batch as u128 * width;
+        MemoryEstimate { replay_buffer, networks: (weights + activations) * F32 }
+    }
+
     /// Validates every field; the error names the first offending field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.hidden.is_empty() {
@@ -221,5 +257,18 @@ mod tests {
         let partial: SacConfig = serde_json::from_str(r#"{"batch": 64}"#).expect("partial config");
         assert_eq!(partial, SacConfig { batch: 64, ..SacConfig::default() });
         assert!(serde_json::from_str::<SacConfig>(r#"{"batch_size": 64}"#).is_err());
+    }
+
+    #[test]
+    fn memory_estimate_counts_the_buffer_rows_and_every_network_copy() {
+        let c = SacConfig { hidden: vec![4], buffer_size: 10, batch: 1, ..SacConfig::default() };
+        let m = c.memory_estimate(2, 1);
+        // 10 rows of (2 + 2 + 1 + 2) f32.
+        assert_eq!(m.replay_buffer, 10 * 7 * 4);
+        // Actor 2-4-2: 22 parameters; critic 3-4-1: 21. 4 copies (params, grads, 2 moments) of the actor and
+        // both critics, plus the 2 target critics: 4 * 64 + 42 = 298; activations 3 nets * 2 * (4 + 2 + 2) = 48.
+        assert_eq!(m.networks, (298 + 48) * 4);
+        let huge = SacConfig { hidden: vec![100_000, 100_000], ..SacConfig::default() }.memory_estimate(57, 8);
+        assert!(huge.networks > 100 * (1u128 << 30), "about 40 GB of parameters alone, times the copies");
     }
 }

@@ -146,7 +146,7 @@ pub fn default_chain(task: TaskKind) -> Vec<StageConfig> {
                 stage("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
                 stage("grasp", grasp(), Closed),
                 // Eq. 11 / 20.
-                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None }), Closed),
+                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None, clearance: None }), Closed),
                 stage("put", put(PutCheck::Seated, 0.03, 0.05), Open),
             ]
         }

@@ -137,6 +137,33 @@ pub struct AssembleSkill {
     /// released while still moving drifts by its speed times the fall time and catches the peg's rim.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub success_speed: Option<f64>,
+    /// A cost for carrying the nut below the peg's top while it is not over the peg (our shaping; default
+    /// none = the paper's Eq. 11, whose straight line to the peg's origin runs into the peg's side).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<Clearance>,
+}
+
+/// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
+/// (in xy), the reward adds `k * max(0, (peg_z + height) - nut_z)`, so that the way to Eq. 11's optimum
+/// goes up over the peg's top and down around it. Within `radius` the term is 0, so entering the column
+/// above the peg never lowers the reward.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Clearance {
+    /// Weight per metre below the clearance height (<= 0).
+    pub k: f64,
+    /// Clearance height of the nut's centre above the peg's origin, m (the peg's top is 0.1 m above it).
+    pub height: f64,
+    /// xy distance from the peg's axis inside which the term is off, m.
+    pub radius: f64,
+}
+
+impl Clearance {
+    /// The clearance term for a nut at `nut` and a peg whose origin is `peg`.
+    pub fn reward(&self, nut: &[f64; 3], peg: &[f64; 3]) -> f64 {
+        let off_axis = (nut[0] - peg[0]).hypot(nut[1] - peg[1]) > self.radius;
+        if off_axis { self.k * (peg[2] + self.height - nut[2]).max(0.0) } else { 0.0 }
+    }
 }
 
 fn default_symmetry() -> f64 {
@@ -206,6 +233,10 @@ impl Skill {
                 cost("k/k_orientation/k_distance/k_tilt", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance, s.k_tilt])?;
                 thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])?;
                 thr("success_yaw/success_tilt/success_speed", &[s.success_yaw, s.success_tilt, s.success_speed].iter().flatten().copied().collect::<Vec<_>>())?;
+                if let Some(c) = &s.clearance {
+                    cost("clearance.k", &[c.k])?;
+                    thr("clearance.height/clearance.radius", &[c.height, c.radius])?;
+                }
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
             Skill::Grasp(s) => s.validate(),
@@ -291,7 +322,8 @@ pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
             let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
             let level = s.success_tilt.is_none_or(|max| up > max.cos());
             let still = s.success_speed.is_none_or(|max| nut_vel.iter().map(|v| v * v).sum::<f64>() < max * max);
-            let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up);
+            let clear = s.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg_pos));
+            let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up) + clear;
             Some((r, below(&e2, &s.success_sq) && square && level && still))
         }
         Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => None,

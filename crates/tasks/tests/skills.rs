@@ -264,3 +264,31 @@ fn finger_orientation_is_validated_and_fits_only_the_stack() {
     assert!(skill.applies_to(&stack_q([0.0; 3], [0.1, 0.0, 0.0])));
     assert!(!skill.applies_to(&nut_q([0.0; 3], [0.0; 3], 0.0)));
 }
+
+#[test]
+fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
+    use skillchain_tasks::skills::Clearance;
+    let mut s = skill(TaskKind::NutRound, "assemble");
+    if let Skill::Assemble(a) = &mut s {
+        a.clearance = Some(Clearance { k: -1.0, height: 0.12, radius: 0.01 });
+    }
+    // Peg origin (0.23, 0.10, 0.85): clearance height 0.97. A nut 0.2 m off in x at z = 0.87 is 0.1 m
+    // below it: Eq. 11 gives -2 * 0.04 - 1 * 4e-4, the clearance -1 * 0.1.
+    let (r, _) = evaluate(&s, &nut_q([0.0; 3], [0.43, 0.10, 0.87], 0.0)).unwrap();
+    assert_relative_eq!(r, -2.0 * 0.04 - 4e-4 - 0.1, epsilon = 1e-12);
+    // Above the clearance height the term is 0.
+    let (r, _) = evaluate(&s, &nut_q([0.0; 3], [0.43, 0.10, 0.99], 0.0)).unwrap();
+    assert_relative_eq!(r, -2.0 * 0.04 - 0.0196, epsilon = 1e-12);
+    // Over the peg's axis (8 mm off, inside the 1 cm radius) the nut may go down: only Eq. 11 remains.
+    let (r, ok) = evaluate(&s, &nut_q([0.0; 3], [0.238, 0.10, 0.85], 0.0)).unwrap();
+    assert_relative_eq!(r, -2.0 * 6.4e-5, epsilon = 1e-12);
+    assert!(ok);
+    // The step into the column over the peg raises the reward.
+    let (outside, _) = evaluate(&s, &nut_q([0.0; 3], [0.241, 0.10, 0.90], 0.0)).unwrap();
+    let (inside, _) = evaluate(&s, &nut_q([0.0; 3], [0.239, 0.10, 0.90], 0.0)).unwrap();
+    assert!(inside > outside, "{inside} > {outside}");
+    if let Skill::Assemble(a) = &mut s {
+        a.clearance = Some(Clearance { k: 1.0, height: 0.12, radius: 0.01 });
+    }
+    assert!(s.validate().unwrap_err().contains("clearance.k"));
+}

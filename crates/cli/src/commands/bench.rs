@@ -3,6 +3,8 @@ use clap::{Args, Subcommand};
 use skillchain_tasks::bench::bench_env;
 use skillchain_tasks::TaskKind;
 
+use super::common::at_least_one;
+
 /// Benchmarks.
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
@@ -16,19 +18,19 @@ pub enum BenchCommand {
 #[derive(Debug, Args)]
 pub struct SacArgs {
     /// Hidden width of both hidden layers.
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = at_least_one)]
     hidden: usize,
     /// Minibatch size.
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = at_least_one)]
     batch: usize,
     /// Observation size.
-    #[arg(long, default_value_t = 57)]
+    #[arg(long, default_value_t = 57, value_parser = at_least_one)]
     obs: usize,
     /// Action size.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, value_parser = at_least_one)]
     act: usize,
     /// Timed updates.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, value_parser = at_least_one)]
     updates: usize,
     /// Print JSON.
     #[arg(long)]
@@ -42,7 +44,7 @@ pub struct EnvArgs {
     #[arg(long)]
     task: TaskKind,
     /// Control steps to run.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = at_least_one)]
     steps: usize,
     /// Seed of the reset and the random actions.
     #[arg(long, default_value_t = 0)]

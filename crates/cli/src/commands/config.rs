@@ -1,6 +1,7 @@
 //! `skillchain config`: print the resolved default configuration (every reward weight, threshold and
 //! hyperparameter, with the paper's values) as a starting point for a config file.
-use super::common::resolve_config;
+use super::common::{check_memory, resolve_config};
+use skillchain_tasks::TaskKind;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -14,6 +15,9 @@ pub struct ConfigArgs {
 
 /// Prints the configuration as TOML.
 pub fn run(args: &ConfigArgs) -> anyhow::Result<()> {
-    print!("{}", resolve_config(args.check.as_deref(), None)?.to_toml());
+    let cfg = resolve_config(args.check.as_deref(), None)?;
+    let largest_obs = TaskKind::ALL.iter().map(|t| t.obs_dim()).max().unwrap_or(0);
+    check_memory(&cfg.sac, largest_obs)?;
+    print!("{}", cfg.to_toml());
     Ok(())
 }

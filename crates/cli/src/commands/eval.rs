@@ -1,5 +1,5 @@
 //! `skillchain eval`: the paper's evaluation protocol plus the full chain.
-use super::common::{at_least_one, policy_source, progress_bar, PolicySource};
+use super::common::{at_least_one, policy_source, PolicySource, StageProgress};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::eval::{evaluate, EvalRequest};
@@ -42,9 +42,10 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let PolicySource { dir, cfg, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
     let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
-    let bar = progress_bar((args.trials * args.episodes) as u64, "eval");
-    let report = evaluate(&req, &mut |done| bar.set_position(done as u64)).with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;
-    bar.finish_and_clear();
+    let mut progress = StageProgress::new("eval", (args.trials * args.episodes) as u64, None);
+    let report = evaluate(&req, &mut |done| progress.episode(done.saturating_sub(1) as u64, 0, None))
+        .with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;
+    progress.finish();
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {

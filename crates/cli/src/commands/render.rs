@@ -36,7 +36,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 240)]
     pub height: i32,
     /// Keep every n-th control step (20 Hz / n frames per second).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = at_least_one)]
     pub frame_every: usize,
 }
 

@@ -1,5 +1,5 @@
 //! `skillchain train`: train one stage or every learned stage of a task, in chain order.
-use super::common::{at_least_one, load_recipe, progress_bar, resolve_config};
+use super::common::{at_least_one, check_memory, load_recipe, resolve_config, StageProgress};
 use super::run_guard::check_run_dir;
 use anyhow::{bail, Context};
 use clap::Args;
@@ -76,6 +76,10 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         None => (0..stages.len()).filter(|&i| stages[i].skill.is_learned()).collect(),
     };
     let names: Vec<&str> = selected.iter().map(|&i| stages[i].name.as_str()).collect();
+    for &i in &selected {
+        let sac = recipe.as_ref().map_or(&cfg.sac, |r| &r.plans[i].cfg.sac);
+        check_memory(sac, args.task.obs_dim()).with_context(|| format!("stage '{}'", stages[i].name))?;
+    }
     check_run_dir(&out, args.task, args.seed, &cfg, &names, args.resume, args.force)?;
     init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
     if let Some(r) = &recipe {
@@ -91,13 +95,10 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         };
         let max_env_steps = args.max_steps.or(recipe_budget);
         let req = TrainRequest { task: args.task, stage_index: i, cfg: stage_cfg, run_dir: &out, episodes, max_env_steps, seed: args.seed, resume: args.resume, warm_start: args.warm_start.as_deref() };
-        let bar = progress_bar(episodes as u64, &stage.name);
-        let summary = train_stage(&req, &mut |log, stats| {
-            bar.set_position(log.episode + 1);
-            bar.set_message(format!("reward {:.3}  success {:.0}%", stats.mean_return(), 100.0 * stats.success_rate()));
-        })
-        .with_context(|| format!("training stage '{}'", stage.name))?;
-        bar.finish_and_clear();
+        let mut progress = StageProgress::new(&stage.name, episodes as u64, max_env_steps);
+        let summary = train_stage(&req, &mut |log, stats| progress.episode(log.episode, log.env_steps, Some((stats.mean_return(), stats.success_rate()))))
+            .with_context(|| format!("training stage '{}'", stage.name))?;
+        progress.finish();
         summaries.push(summary);
     }
     println!("{}", serde_json::json!({ "run_dir": out.display().to_string(), "recipe": recipe.as_ref().map(|r| r.name.as_str()), "stages": summaries }));

@@ -12,7 +12,7 @@ buffer_size = 10000
 [training]
 horizon = 40
 checkpoint_every_episodes = 2
-early_stop_success = 1.01
+early_stop_window = 50
 
 [[chains.stack]]
 name = "reach"
