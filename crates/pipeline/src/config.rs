@@ -203,14 +203,29 @@ impl RunConfig {
     /// # Errors
     /// [`ConfigError::Parse`] (unknown key, wrong type) or [`ConfigError::Invalid`].
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let cfg: RunConfig = toml::from_str(text).map_err(|e| ConfigError::Parse { path: "<text>".into(), message: e.to_string() })?;
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<text>".into(), message: e.to_string() })?;
+        Self::from_table(table)
+    }
+
+    /// Lays a parsed file over the defaults ([`crate::config_merge`]), then parses and validates it.
+    ///
+    /// # Errors
+    /// [`ConfigError::Parse`] (unknown key, wrong type) or [`ConfigError::Invalid`].
+    pub fn from_table(table: toml::Table) -> Result<Self, ConfigError> {
+        let merged = crate::config_merge::over_defaults(table)?;
+        let cfg: RunConfig = toml::Value::Table(merged).try_into().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<text>".into(), message: e.to_string() })?;
         cfg.validate()?;
         Ok(cfg)
     }
 
-    /// The resolved configuration as TOML (written into every run directory).
+    /// The resolved configuration as TOML (written into every run directory): every chain in full, under
+    /// `[chains] replace = true`.
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).expect("config serialises")
+        let mut value = toml::Value::try_from(self).expect("config serialises");
+        if let Some(toml::Value::Table(chains)) = value.get_mut("chains") {
+            chains.insert(crate::config_merge::REPLACE_KEY.into(), toml::Value::Boolean(true));
+        }
+        toml::to_string_pretty(&value).expect("config serialises")
     }
 
     /// Checks every value.

@@ -2,6 +2,7 @@
 //! evaluation (per stage, as the paper's Tables 4-12, and the full chain), run directories and plots.
 pub mod animation;
 pub mod config;
+pub mod config_merge;
 pub mod curves;
 pub mod eval;
 pub mod plot;

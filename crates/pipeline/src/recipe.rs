@@ -106,6 +106,7 @@ impl Recipe {
         let config = |source| RecipeError::Config { origin: origin.into(), source };
         let mut base_table = top;
         let mut chains = Table::new();
+        chains.insert(crate::config_merge::REPLACE_KEY.into(), Value::Boolean(true));
         chains.insert(task.name().replace('-', "_"), Value::Array(chain.into_iter().map(Value::Table).collect()));
         base_table.insert("chains".into(), Value::Table(chains));
         let mut base = run_config(base_table.clone()).map_err(config)?;
@@ -182,7 +183,8 @@ fn run_config(table: Table) -> Result<RunConfig, ConfigError> {
 }
 
 fn parse_config(table: Table) -> Result<RunConfig, ConfigError> {
-    Value::Table(table).try_into().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<recipe>".into(), message: e.to_string() })
+    let merged = crate::config_merge::over_defaults(table)?;
+    Value::Table(merged).try_into().map_err(|e: toml::de::Error| ConfigError::Parse { path: "<recipe>".into(), message: e.to_string() })
 }
 
 /// Merges `patch` into `dst` key by key: tables recursively, any other value replaced.

@@ -128,6 +128,7 @@ pub struct MemoryEstimate {
 }
 
 impl MemoryEstimate {
+    /// Replay buffer plus networks.
     pub fn total(&self) -> u128 {
         self.replay_buffer + self.networks
     }

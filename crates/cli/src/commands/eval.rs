@@ -1,4 +1,6 @@
 //! `skillchain eval`: the paper's evaluation protocol plus the full chain.
+use super::tasks::origin_name;
+use skillchain_pipeline::config_merge::chain_origins;
 use super::common::{at_least_one, policy_source, PolicySource, StageProgress};
 use anyhow::Context;
 use clap::Args;
@@ -42,6 +44,10 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let PolicySource { dir, cfg, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
     let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
+    if let Some(origins) = chain_origins(&cfg, args.task) {
+        let stages: Vec<String> = origins.iter().map(|(name, o)| format!("{name} ({})", origin_name(o))).collect();
+        tracing::info!("the {} chain differs from the default: {}", args.task, stages.join(", "));
+    }
     let mut progress = StageProgress::new("eval", (args.trials * args.episodes) as u64, None);
     let report = evaluate(&req, &mut |done| progress.episode(done.saturating_sub(1) as u64, 0, None))
         .with_context(|| format!("evaluating {} from {}", args.task, dir.display()))?;

@@ -14,6 +14,9 @@ horizon = 40
 checkpoint_every_episodes = 2
 early_stop_window = 50
 
+[chains]
+replace = true
+
 [[chains.stack]]
 name = "reach"
 gripper = "open"

@@ -1,0 +1,132 @@
+//! How a config file is laid over the defaults: every table key by key (so a partial `[sac.entropy.auto]` or
+//! stage `skill` table keeps the defaults it does not mention), each `[[chains.<task>]]` entry over the
+//! default stage of the same name, and a whole chain replaced only under `[chains] replace = true`.
+use crate::config::{ConfigError, RunConfig};
+use skillchain_tasks::TaskKind;
+use toml::{Table, Value};
+
+/// The key under `[chains]` that makes the listed chains replace the defaults instead of overriding their
+/// stages by name. Resolved configs (`config.toml` in run directories) always carry it: they list every stage.
+pub const REPLACE_KEY: &str = "replace";
+
+/// `user` laid over the default configuration's table.
+///
+/// # Errors
+/// [`ConfigError::Invalid`] for a chain entry without a name or naming a stage the default chain lacks, or a
+/// `replace` that is not a boolean.
+pub fn over_defaults(mut user: Table) -> Result<Table, ConfigError> {
+    let Value::Table(mut merged) = Value::try_from(RunConfig::default()).expect("the default config serialises") else {
+        unreachable!("a struct serialises to a table")
+    };
+    let user_chains = user.remove("chains");
+    merge_tables(&mut merged, &user);
+    if let Some(chains) = user_chains {
+        let Value::Table(chains) = chains else { return Err(invalid("chains", "must be a table of stage lists")) };
+        let Some(Value::Table(defaults)) = merged.get_mut("chains") else { unreachable!("the default config has chains") };
+        merge_chains(defaults, chains)?;
+    }
+    Ok(merged)
+}
+
+fn merge_chains(defaults: &mut Table, mut chains: Table) -> Result<(), ConfigError> {
+    let replace = match chains.remove(REPLACE_KEY) {
+        None => false,
+        Some(Value::Boolean(b)) => b,
+        Some(_) => return Err(invalid("chains.replace", "must be true or false")),
+    };
+    for (task_key, entries) in chains {
+        let key = format!("chains.{task_key}");
+        let Value::Array(entries) = entries else { return Err(invalid(key, "must be a list of stages ([[...]])")) };
+        let Some(Value::Array(stages)) = defaults.get_mut(&task_key) else {
+            // An unknown task key: left to the typed parse, which names it.
+            defaults.insert(task_key, Value::Array(entries));
+            continue;
+        };
+        if replace {
+            *stages = entries;
+            continue;
+        }
+        for entry in entries {
+            override_stage(stages, entry, &key)?;
+        }
+    }
+    Ok(())
+}
+
+fn override_stage(stages: &mut [Value], entry: Value, key: &str) -> Result<(), ConfigError> {
+    let Value::Table(entry) = entry else { return Err(invalid(key, "every stage must be a table")) };
+    let Some(Value::String(name)) = entry.get("name") else { return Err(invalid(key, "every stage needs a `name`")) };
+    let names: Vec<&str> = stages.iter().filter_map(|s| s.get("name").and_then(Value::as_str)).collect();
+    let Some(i) = names.iter().position(|n| n == name) else {
+        return Err(invalid(
+            key,
+            format!("no stage '{name}' in the default chain ({}); to give the whole chain, set `replace = true` under [chains]", names.join(", ")),
+        ));
+    };
+    let Value::Table(stage) = &mut stages[i] else { unreachable!("default stages are tables") };
+    merge_tables(stage, &entry);
+    Ok(())
+}
+
+/// Merges `patch` into `dst` key by key, tables recursively. A table that selects another variant of an enum
+/// (another `kind`, or another single key such as `entropy = { fixed = … }` over `auto`) replaces the
+/// default instead, so that the default variant's keys do not leak into it.
+pub fn merge_tables(dst: &mut Table, patch: &Table) {
+    for (k, v) in patch {
+        match (dst.get_mut(k), v) {
+            (Some(Value::Table(d)), Value::Table(p)) if !other_variant(d, p) => merge_tables(d, p),
+            _ => {
+                dst.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+fn other_variant(d: &Table, p: &Table) -> bool {
+    let kind = |t: &Table| t.get("kind").and_then(Value::as_str).map(str::to_string);
+    if let (Some(a), Some(b)) = (kind(d), kind(p)) {
+        return a != b;
+    }
+    let single = |t: &Table| match t.iter().next() {
+        Some((key, Value::Table(_))) if t.len() == 1 => Some(key.clone()),
+        _ => None,
+    };
+    matches!((single(d), single(p)), (Some(a), Some(b)) if a != b)
+}
+
+/// Where each stage of a resolved chain comes from, against the default chain of `task`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum StageOrigin {
+    /// Equal to the default stage of that name.
+    Default,
+    /// The default stage of that name, with some keys changed.
+    Changed,
+    /// Not in the default chain (the chain was replaced).
+    Added,
+}
+
+/// Each stage of `cfg`'s chain for `task` with its origin; `None` when the chain equals the default.
+pub fn chain_origins(cfg: &RunConfig, task: TaskKind) -> Option<Vec<(String, StageOrigin)>> {
+    let defaults = RunConfig::default();
+    let (chain, default) = (cfg.chains.of(task), defaults.chains.of(task));
+    if chain == default {
+        return None;
+    }
+    Some(
+        chain
+            .iter()
+            .map(|s| {
+                let origin = match default.iter().find(|d| d.name == s.name) {
+                    Some(d) if d == s => StageOrigin::Default,
+                    Some(_) => StageOrigin::Changed,
+                    None => StageOrigin::Added,
+                };
+                (s.name.clone(), origin)
+            })
+            .collect(),
+    )
+}
+
+fn invalid(key: impl Into<String>, reason: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid { key: key.into(), reason: reason.into() }
+}
