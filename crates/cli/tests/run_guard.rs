@@ -148,3 +148,35 @@ fn a_learner_larger_than_the_memory_is_refused_before_any_file_is_written() {
         assert!(!o.status.success() && stderr.contains(name), "config --check estimates memory too: {stderr}");
     }
 }
+
+/// `train.csv` without its wall-clock column.
+fn rows_without_wall_clock(run: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(run.join("reach").join("train.csv")).unwrap();
+    text.lines().map(|l| l.rsplit_once(',').map_or(l, |(rest, _)| rest).to_string()).collect()
+}
+
+#[test]
+fn a_kill_at_any_write_of_a_checkpoint_resumes_to_the_uninterrupted_rows_and_policy() {
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &whole, &["--episodes", "6"]);
+    assert!(ok, "{stderr}");
+    let (rows, policy) = (rows_without_wall_clock(&whole), std::fs::read(whole.join("reach").join("policy.safetensors")).unwrap());
+    assert_eq!(rows.len(), 7, "header and 6 episodes");
+    for point in ["csv", "checkpoint", "policy"] {
+        for n in [1, 2] {
+            let run = tmp.path().join(format!("killed-{point}-{n}"));
+            let cfg = tmp.path().join("cfg.toml");
+            let o = Command::new(BIN)
+                .args(["train", "stack", "--config", &cfg.to_string_lossy(), "--out", &run.to_string_lossy(), "--seed", "5", "--episodes", "6"])
+                .env("SKILLCHAIN_TEST_KILL_AFTER", format!("{point}:{n}"))
+                .output()
+                .unwrap();
+            assert!(!o.status.success(), "killed after {point} #{n}");
+            let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &["--episodes", "6", "--resume"]);
+            assert!(ok, "resume after a kill after {point} #{n}: {stderr}");
+            assert_eq!(rows_without_wall_clock(&run), rows, "rows after a kill after {point} #{n}");
+            assert!(std::fs::read(run.join("reach").join("policy.safetensors")).unwrap() == policy, "policy after a kill after {point} #{n}");
+        }
+    }
+}

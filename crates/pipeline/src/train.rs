@@ -288,14 +288,33 @@ fn completed_without_checkpoint(resume: bool, dir: &Path, ckpt: &Path) -> Option
     serde_json::from_slice(&std::fs::read(dir.join("summary.json")).ok()?).ok()
 }
 
+/// Writes the CSV, then the checkpoint, then the policy, each atomically. A kill between any two leaves a CSV
+/// with at least the checkpoint's episodes; resume truncates it to them, so the rows and the policy come out
+/// as in an uninterrupted run.
 fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
-    trainer.save_checkpoint(ckpt, true)?;
-    trainer.agent().export_policy(&dir.join(POLICY_FILE))?;
     write_csv(csv, rows)?;
+    fault_point("csv");
+    trainer.save_checkpoint(ckpt, true)?;
+    fault_point("checkpoint");
+    trainer.agent().export_policy(&dir.join(POLICY_FILE))?;
+    fault_point("policy");
     if let Err(e) = plot_stage_curves(&dir.join("reward.png"), stage, rows) {
         tracing::warn!(%e, "could not draw the learning curve");
     }
     Ok(())
+}
+
+/// Test hook for the kill-point tests: with `SKILLCHAIN_TEST_KILL_AFTER=<point>:<n>` in the environment the
+/// process aborts (as a kill -9 would end it) right after the `n`-th write of `point` ("csv", "checkpoint",
+/// "policy"). Unset, this is one failed environment lookup per checkpoint.
+fn fault_point(point: &str) {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static SEEN: AtomicUsize = AtomicUsize::new(0);
+    let Ok(spec) = std::env::var("SKILLCHAIN_TEST_KILL_AFTER") else { return };
+    let Some((at, n)) = spec.split_once(':') else { return };
+    if at == point && SEEN.fetch_add(1, Ordering::SeqCst) + 1 == n.parse().unwrap_or(0) {
+        std::process::abort();
+    }
 }
 
 #[cfg(test)]
