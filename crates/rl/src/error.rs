@@ -95,6 +95,11 @@ pub enum TrainError<E: std::error::Error + 'static> {
     },
 }
 
+/// "checkpoint" for a checkpoint file, "policy" for any other weights file.
+fn file_kind(path: &std::path::Path) -> &'static str {
+    if path.file_name().is_some_and(|n| n == crate::checkpoint::CHECKPOINT_FILE) { "checkpoint" } else { "policy" }
+}
+
 /// Errors saving or loading checkpoints and policies.
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
@@ -108,7 +113,7 @@ pub enum CheckpointError {
         source: std::io::Error,
     },
     /// The file is not a valid checkpoint (truncated, bad header, bad metadata).
-    #[error("corrupt checkpoint {path}: {reason}")]
+    #[error("corrupt {} {path}: {reason}", file_kind(path))]
     Corrupt {
         /// File involved.
         path: PathBuf,
@@ -122,7 +127,7 @@ pub enum CheckpointError {
         name: String,
     },
     /// A required tensor is absent.
-    #[error("checkpoint lacks tensor `{name}`")]
+    #[error("the file lacks tensor `{name}`")]
     MissingTensor {
         /// Tensor name.
         name: String,
@@ -148,7 +153,7 @@ pub enum CheckpointError {
         got: String,
     },
     /// The checkpoint was written by an incompatible format version.
-    #[error("checkpoint format version {found} is not supported (expected {expected})")]
+    #[error("file format version {found} is not supported (expected {expected})")]
     Version {
         /// Version in the file.
         found: u32,

@@ -1,6 +1,5 @@
 //! Inference-only policies: a small export of the actor for shipping trained skills.
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use rand_chacha::ChaCha8Rng;
@@ -81,7 +80,7 @@ impl Policy {
     /// `seed`.
     pub fn load(path: &Path, seed: u64) -> Result<Policy, CheckpointError> {
         let bytes = read_file(path)?;
-        let reader = TensorReader::parse(&bytes, path)?;
+        let reader = TensorReader::parse(&bytes, path, POLICY_META_KEY)?;
         let meta: PolicyMeta = parse_json(reader.meta(POLICY_META_KEY, path)?, path)?;
         if meta.format_version != POLICY_FORMAT_VERSION {
             return Err(CheckpointError::Version { found: meta.format_version, expected: POLICY_FORMAT_VERSION });
@@ -142,6 +141,6 @@ impl Sac {
         let json = serde_json::to_string(&meta).map_err(|e| CheckpointError::Corrupt { path: path.to_path_buf(), reason: e.to_string() })?;
         let mut set = TensorSet::default();
         set.net(ACTOR_PREFIX, self.actor.net.shape(), &self.actor.net.params);
-        set.write_atomic(HashMap::from([(POLICY_META_KEY.to_string(), json)]), path)
+        set.write_atomic(POLICY_META_KEY, &json, path)
     }
 }

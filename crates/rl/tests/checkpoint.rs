@@ -1,6 +1,7 @@
 //! Checkpoint round trips: resume equals uninterrupted training bit for bit; damaged files give
 //! named errors; policy export reproduces the actor.
 
+use sha2::{Digest, Sha256};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -84,15 +85,56 @@ fn saved() -> (tempfile::TempDir, Vec<u8>) {
     (dir, bytes)
 }
 
-/// Rewrites a safetensors file, letting `edit` drop or replace tensors.
+/// Rewrites a safetensors file, letting `edit` drop or replace tensors, with a content hash that matches the
+/// edited tensors (a consistent file with wrong contents, as a buggy writer would make).
 fn rewrite(path: &Path, bytes: &[u8], edit: impl Fn(&str, &[usize], &[u8]) -> Option<(Vec<usize>, Vec<u8>)>) {
     let st = SafeTensors::deserialize(bytes).expect("valid file");
     let (_, meta) = SafeTensors::read_metadata(bytes).expect("valid header");
-    let owned: Vec<(String, Vec<usize>, Vec<u8>)> =
+    let mut owned: Vec<(String, Vec<usize>, Vec<u8>)> =
         st.tensors().into_iter().filter_map(|(n, v)| edit(&n, v.shape(), v.data()).map(|(s, d)| (n, s, d))).collect();
+    owned.sort_by(|a, b| a.0.cmp(&b.0));
     let views: Vec<(String, TensorView<'_>)> = owned.iter().map(|(n, s, d)| (n.clone(), TensorView::new(v_dtype(n), s.clone(), d).expect("view"))).collect();
-    let meta: Option<HashMap<String, String>> = meta.metadata().clone();
-    std::fs::write(path, safetensors::serialize(views, &meta).expect("serialise")).expect("write");
+    let mut meta: HashMap<String, String> = meta.metadata().clone().expect("metadata");
+    let mut h = Sha256::new();
+    for (n, _, d) in &owned {
+        h.update(n.as_bytes());
+        h.update([0u8]);
+        h.update(d);
+    }
+    let hash: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
+    for v in meta.values_mut() {
+        let mut inner: serde_json::Value = serde_json::from_str(v).expect("metadata JSON");
+        inner["content_sha256"] = serde_json::Value::String(hash.clone());
+        *v = inner.to_string();
+    }
+    std::fs::write(path, safetensors::serialize(views, &Some(meta)).expect("serialise")).expect("write");
+}
+
+/// Flips `len` bytes in the middle of a file's tensor data, leaving its header and hash as they were.
+fn flip_bytes(path: &Path, len: usize) {
+    let mut bytes = std::fs::read(path).expect("read");
+    let header = 8 + u64::from_le_bytes(bytes[..8].try_into().expect("8 bytes")) as usize;
+    let start = header + (bytes.len() - header - len) / 2;
+    for b in &mut bytes[start..start + len] {
+        *b ^= 0x5a;
+    }
+    std::fs::write(path, bytes).expect("write");
+}
+
+#[test]
+fn damaged_weights_fail_the_content_hash_naming_policy_or_checkpoint() {
+    let (dir, _) = saved();
+    let ckpt = dir.path().join(CHECKPOINT_FILE);
+    flip_bytes(&ckpt, 4096);
+    let e = Trainer::load_checkpoint(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("corrupt checkpoint") && e.contains("content hash"), "{e}");
+    let mut t = Trainer::new(4, 2, &config(), 9).expect("valid");
+    t.run_episodes(&mut env(), 2).expect("toy env");
+    let policy = dir.path().join("policy.safetensors");
+    t.agent().export_policy(&policy).expect("export");
+    flip_bytes(&policy, 64);
+    let e = Policy::load(&policy, 0).unwrap_err().to_string();
+    assert!(e.contains("corrupt policy") && e.contains("content hash"), "{e}");
 }
 
 fn v_dtype(name: &str) -> safetensors::Dtype {

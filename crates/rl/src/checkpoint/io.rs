@@ -58,6 +58,15 @@ struct Entry<'a> {
     data: TensorData<'a>,
 }
 
+impl Entry<'_> {
+    fn bytes(&self) -> Cow<'_, [u8]> {
+        match &self.data {
+            TensorData::Bytes(b) => Cow::Borrowed(b),
+            TensorData::F32(v) => f32_bytes(v),
+        }
+    }
+}
+
 impl View for &Entry<'_> {
     fn dtype(&self) -> Dtype {
         self.dtype
@@ -68,10 +77,7 @@ impl View for &Entry<'_> {
     }
 
     fn data(&self) -> Cow<'_, [u8]> {
-        match &self.data {
-            TensorData::Bytes(b) => Cow::Borrowed(b),
-            TensorData::F32(v) => f32_bytes(v),
-        }
+        self.bytes()
     }
 
     fn data_len(&self) -> usize {
@@ -123,8 +129,16 @@ impl<'a> TensorSet<'a> {
         }
     }
 
-    /// Streams all tensors with `metadata` into `path` atomically.
-    pub fn write_atomic(&self, metadata: HashMap<String, String>, path: &Path) -> Result<(), CheckpointError> {
+    /// Streams all tensors into `path` atomically, with one metadata entry: `meta_json` (a JSON object) under
+    /// `meta_key`, with the tensors' content hash added as its [`CONTENT_HASH_FIELD`].
+    pub fn write_atomic(&self, meta_key: &str, meta_json: &str, path: &Path) -> Result<(), CheckpointError> {
+        let mut sorted: Vec<(&str, Cow<'_, [u8]>)> = self.entries.iter().map(|(n, e)| (n.as_str(), e.bytes())).collect();
+        sorted.sort_by(|a, b| a.0.cmp(b.0));
+        let hash = content_hash(sorted.iter().map(|(n, d)| (*n, &**d)));
+        let bad_meta = |reason: String| CheckpointError::Corrupt { path: path.to_path_buf(), reason };
+        let mut meta: serde_json::Map<String, serde_json::Value> = serde_json::from_str(meta_json).map_err(|e| bad_meta(format!("metadata is not a JSON object: {e}")))?;
+        meta.insert(CONTENT_HASH_FIELD.into(), serde_json::Value::String(hash));
+        let metadata = HashMap::from([(meta_key.to_string(), serde_json::Value::Object(meta).to_string())]);
         atomic_with(path, |tmp| {
             let views = self.entries.iter().map(|(n, e)| (n.as_str(), e));
             safetensors::serialize_to_file(views, &Some(metadata), tmp).map_err(|e| match e {
@@ -135,6 +149,22 @@ impl<'a> TensorSet<'a> {
     }
 }
 
+/// Field of a file's metadata JSON holding the SHA-256 (hex) of every tensor's name and bytes, in name
+/// order: a name, a 0 byte, then the little-endian data. Checked at load, so that damaged weights are
+/// refused instead of acting silently wrong.
+pub const CONTENT_HASH_FIELD: &str = "content_sha256";
+
+fn content_hash<'b>(tensors: impl Iterator<Item = (&'b str, &'b [u8])>) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    for (name, data) in tensors {
+        h.update(name.as_bytes());
+        h.update([0u8]);
+        h.update(data);
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
 /// A parsed safetensors file with typed accessors.
 pub(crate) struct TensorReader<'a> {
     st: SafeTensors<'a>,
@@ -142,12 +172,24 @@ pub(crate) struct TensorReader<'a> {
 }
 
 impl<'a> TensorReader<'a> {
-    /// Parses `bytes` read from `path`.
-    pub fn parse(bytes: &'a [u8], path: &Path) -> Result<Self, CheckpointError> {
+    /// Parses `bytes` read from `path` and checks the content hash recorded in its `meta_key` metadata.
+    pub fn parse(bytes: &'a [u8], path: &Path, meta_key: &str) -> Result<Self, CheckpointError> {
         let corrupt = |e: safetensors::SafeTensorError| CheckpointError::Corrupt { path: path.to_path_buf(), reason: e.to_string() };
         let (_, meta) = SafeTensors::read_metadata(bytes).map_err(corrupt)?;
         let metadata = meta.metadata().clone().unwrap_or_default();
         let st = SafeTensors::deserialize(bytes).map_err(corrupt)?;
+        let stored = metadata
+            .get(meta_key)
+            .and_then(|m| serde_json::from_str::<serde_json::Value>(m).ok())
+            .and_then(|m| m.get(CONTENT_HASH_FIELD).and_then(|h| h.as_str()).map(str::to_string));
+        let Some(stored) = stored else {
+            return Err(CheckpointError::Corrupt { path: path.to_path_buf(), reason: format!("no content hash (`{meta_key}.{CONTENT_HASH_FIELD}`) in its metadata") });
+        };
+        let mut tensors = st.tensors();
+        tensors.sort_by(|a, b| a.0.cmp(&b.0));
+        if content_hash(tensors.iter().map(|(n, v)| (n.as_str(), v.data()))) != stored {
+            return Err(CheckpointError::Corrupt { path: path.to_path_buf(), reason: "the weights do not match the content hash written with them (the file was damaged or edited)".into() });
+        }
         Ok(TensorReader { st, metadata })
     }
 

@@ -4,7 +4,6 @@
 
 pub(crate) mod io;
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -120,7 +119,7 @@ impl Trainer {
         if include_buffer {
             self.buffer_tensors(&mut set);
         }
-        set.write_atomic(HashMap::from([(META_KEY.to_string(), meta_json.clone())]), &path)?;
+        set.write_atomic(META_KEY, &meta_json, &path)?;
         write_atomic(&dir.join(CHECKPOINT_META_FILE), meta_json.as_bytes())?;
         Ok(path)
     }
@@ -129,7 +128,7 @@ impl Trainer {
     pub fn load_checkpoint(dir: &Path) -> Result<Trainer, CheckpointError> {
         let path = dir.join(CHECKPOINT_FILE);
         let bytes = read_file(&path)?;
-        let reader = TensorReader::parse(&bytes, &path)?;
+        let reader = TensorReader::parse(&bytes, &path, META_KEY)?;
         let meta: CheckpointMeta = parse_json(reader.meta(META_KEY, &path)?, &path)?;
         if meta.format_version != CHECKPOINT_FORMAT_VERSION {
             return Err(CheckpointError::Version { found: meta.format_version, expected: CHECKPOINT_FORMAT_VERSION });
@@ -292,9 +291,9 @@ mod tests {
         set.u8("stats.agent", &stats_bytes(&stats));
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("s.safetensors");
-        set.write_atomic(HashMap::new(), &path).expect("write");
+        set.write_atomic("test", "{}", &path).expect("write");
         let bytes = read_file(&path).expect("read");
-        let back = read_stats(&TensorReader::parse(&bytes, &path).expect("parse"), "stats.agent").expect("stats");
+        let back = read_stats(&TensorReader::parse(&bytes, &path, "test").expect("parse"), "stats.agent").expect("stats");
         assert_eq!(stats_bytes(&back), stats_bytes(&stats));
     }
 }
