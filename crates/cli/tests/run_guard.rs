@@ -102,7 +102,9 @@ fn a_render_that_fails_leaves_an_existing_animation_intact() {
 fn zero_counts_are_refused_with_exit_code_2_and_nothing_written() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run").to_string_lossy().to_string();
-    let cases: [&[&str]; 10] = [
+    let cases: [&[&str]; 12] = [
+        &["bench", "train", "--task", "door", "--stage", "reach", "--steps", "0"],
+        &["bench", "train", "--task", "door", "--stage", "reach", "--threads", "0"],
         &["eval", "door", "--episodes", "0"],
         &["eval", "door", "--trials", "0"],
         &["train", "door", "--episodes", "0", "--out", &out],
@@ -121,6 +123,13 @@ fn zero_counts_are_refused_with_exit_code_2_and_nothing_written() {
         assert!(stderr.contains("0"), "{args:?} names the value: {stderr}");
     }
     assert!(!tmp.path().join("run").exists(), "no run directory was made");
+}
+
+#[test]
+fn bench_train_refuses_a_stage_that_is_not_learned() {
+    let o = Command::new(BIN).args(["bench", "train", "--task", "door", "--stage", "grasp", "--steps", "5"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("grasp"), "{stderr}");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Pipeline: chains of stages, start states (paper Remark 1), training of each learned stage with SAC,
 //! evaluation (per stage, as the paper's Tables 4-12, and the full chain), run directories and plots.
 pub mod animation;
+pub mod bench_train;
 pub mod config;
 pub mod config_merge;
 pub mod curves;

@@ -68,6 +68,11 @@ pub struct SacConfig {
     /// Run the two critics' forward/backward passes on two threads (`std::thread::scope`). Results are
     /// bit-identical to the sequential path; worth it only when a second core is free. Default false.
     pub parallel_critics: bool,
+    /// Threads of every GEMM of a gradient update (faer's parallel kernel). A fixed count replays bit for bit,
+    /// but 2 gives other bits than 1 (the products are summed in other blocks). About 1.4x the updates/s of 1
+    /// on a free 2-core machine (`benchmarks/RESULTS.md`); slower when another run holds the second core.
+    /// Default 1, with which the shipped policies were trained.
+    pub threads: usize,
     /// Entropy temperature mode. Default automatic (see [`EntropyCoef::default`]).
     pub entropy: EntropyCoef,
     /// Lower bound of the actor's log standard deviation. Default −5 (CleanRL).
@@ -98,6 +103,7 @@ impl Default for SacConfig {
             actor_warmup_updates: 0,
             anchor_weight: 0.0,
             parallel_critics: false,
+            threads: 1,
             entropy: EntropyCoef::default(),
             log_std_min: -5.0,
             log_std_max: 2.0,
@@ -163,7 +169,7 @@ impl SacConfig {
         if let Some(index) = self.hidden.iter().position(|&h| h == 0) {
             return Err(ConfigError::ZeroHiddenWidth { index });
         }
-        for (field, value) in [("batch", self.batch), ("updates_per_step", self.updates_per_step), ("policy_delay", self.policy_delay)] {
+        for (field, value) in [("batch", self.batch), ("updates_per_step", self.updates_per_step), ("policy_delay", self.policy_delay), ("threads", self.threads)] {
             if value == 0 {
                 return Err(ConfigError::Zero { field });
             }

@@ -1,4 +1,4 @@
-//! Thin row-major wrapper over faer's single-threaded GEMM.
+//! Thin row-major wrapper over faer's GEMM (sequential, or on `sac.threads` threads).
 //!
 //! All matrices in this crate are row-major `rows × cols` slices; transposes are free stride views.
 
@@ -28,7 +28,26 @@ impl<'a> View<'a> {
     }
 }
 
-/// `dst (rows × cols, row stride ld) ← a · b` (or `+=` when `accumulate`), single-threaded.
+thread_local! {
+    /// Threads of the GEMMs called from this thread (1 = faer's sequential kernel; see [`set_gemm_threads`]).
+    static GEMM_THREADS: std::cell::Cell<usize> = const { std::cell::Cell::new(1) };
+}
+
+/// Sets the threads that the GEMMs called from the current thread use (`sac.threads`). faer splits a
+/// product into the same disjoint output blocks for a given thread count, so a fixed count gives the same
+/// bits on every run (but not the bits of another count).
+pub fn set_gemm_threads(n: usize) {
+    GEMM_THREADS.with(|t| t.set(n.max(1)));
+}
+
+fn gemm_par() -> Par {
+    match GEMM_THREADS.with(std::cell::Cell::get) {
+        1 => Par::Seq,
+        n => Par::rayon(n),
+    }
+}
+
+/// `dst (rows × cols, row stride ld) ← a · b` (or `+=` when `accumulate`).
 pub fn gemm_into(dst: &mut [f32], ld: usize, a: View<'_>, b: View<'_>, accumulate: bool) {
     let (rows, cols) = (a.mat.nrows(), b.mat.ncols());
     let len = if rows == 0 { 0 } else { (rows - 1) * ld + cols };
@@ -36,7 +55,7 @@ pub fn gemm_into(dst: &mut [f32], ld: usize, a: View<'_>, b: View<'_>, accumulat
     // so build the transposed column-major view explicitly.
     let dst = MatMut::from_column_major_slice_with_stride_mut(&mut dst[..len], cols, rows, ld).transpose_mut();
     let accum = if accumulate { Accum::Add } else { Accum::Replace };
-    matmul(dst, accum, a.mat, b.mat, 1.0f32, Par::Seq);
+    matmul(dst, accum, a.mat, b.mat, 1.0f32, gemm_par());
     clear_upper_simd_state();
 }
 

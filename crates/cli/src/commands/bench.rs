@@ -1,9 +1,11 @@
-//! `skillchain bench env|sac`: throughput figures as ratios measured in one process.
+//! `skillchain bench env|sac|train`: throughput figures as ratios measured in one process.
 use clap::{Args, Subcommand};
 use skillchain_tasks::bench::bench_env;
 use skillchain_tasks::TaskKind;
 
-use super::common::at_least_one;
+use super::common::{at_least_one, policy_source, PolicySource};
+use anyhow::Context;
+use skillchain_pipeline::bench_train::bench_train;
 
 /// Benchmarks.
 #[derive(Debug, Subcommand)]
@@ -12,6 +14,31 @@ pub enum BenchCommand {
     Env(EnvArgs),
     /// SAC gradient updates/s and the fraction of the GEMM roofline they reach.
     Sac(SacArgs),
+    /// Training env steps/s of one real stage (256 x 256, batch 256, one update per step) after the warm-up.
+    Train(TrainArgs),
+}
+
+/// Arguments of `bench train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Task of the stage.
+    #[arg(long)]
+    task: TaskKind,
+    /// Learned stage to train.
+    #[arg(long)]
+    stage: String,
+    /// Timed training steps.
+    #[arg(long, default_value_t = 1000, value_parser = at_least_one)]
+    steps: usize,
+    /// GEMM threads of the updates (`sac.threads`).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+    threads: usize,
+    /// Recipe whose shipped policies hand over the stage's start states (policies/<task>/<recipe>).
+    #[arg(long, default_value = "paper")]
+    recipe: String,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Arguments of `bench sac`.
@@ -32,6 +59,12 @@ pub struct SacArgs {
     /// Timed updates.
     #[arg(long, default_value_t = 300, value_parser = at_least_one)]
     updates: usize,
+    /// Threads of each GEMM.
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+    gemm_threads: usize,
+    /// Run the twin critics on two threads.
+    #[arg(long)]
+    parallel_critics: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -69,8 +102,23 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
             }
             Ok(())
         }
+        BenchCommand::Train(a) => {
+            let PolicySource { dir, cfg, .. } = policy_source(a.task, Some(&a.recipe), None, None)?;
+            let r = bench_train(a.task, &a.stage, a.steps, a.threads, &cfg, &dir).with_context(|| format!("benchmarking {} {} with the policies in {}", a.task, a.stage, dir.display()))?;
+            if a.json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "{} {} threads {}: {:.1} training env steps/s ({:.0} % in updates, {:.0} % acting and stepping)",
+                    r.task, r.stage, r.threads, r.train_env_steps_per_s, 100.0 * r.update_share, 100.0 * r.env_share
+                );
+            }
+            Ok(())
+        }
         BenchCommand::Sac(a) => {
-            let r = skillchain_rl::bench_sac(a.hidden, a.batch, a.obs, a.act, a.updates, 0)?;
+            skillchain_rl::linalg::set_gemm_threads(a.gemm_threads);
+            let cfg = skillchain_rl::SacConfig { hidden: vec![a.hidden, a.hidden], batch: a.batch, buffer_size: skillchain_rl::bench::BENCH_BUFFER.max(a.batch), parallel_critics: a.parallel_critics, ..Default::default() };
+            let r = skillchain_rl::bench_sac_config(&cfg, a.obs, a.act, a.updates, 0)?;
             if a.json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {

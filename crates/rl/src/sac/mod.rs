@@ -210,6 +210,13 @@ impl Sac {
     /// is its value at the start of the update.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         self.check_batch(batch)?;
+        crate::linalg::set_gemm_threads(self.cfg.threads);
+        let stats = self.update_inner(batch);
+        crate::linalg::set_gemm_threads(1);
+        stats
+    }
+
+    fn update_inner(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         fill_normal(&mut self.update_rng, &mut self.work.eps_next);
         fill_normal(&mut self.update_rng, &mut self.work.eps_pi);
         let alpha = self.alpha();

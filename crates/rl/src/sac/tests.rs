@@ -245,3 +245,25 @@ fn phase_timing() {
         eprintln!("{n:>20}: {:.3} ms", v / 200.0 * 1e3);
     }
 }
+
+#[test]
+fn two_gemm_threads_replay_bit_for_bit() {
+    // Big enough for faer to split the products between the threads (256 rows of 128-wide layers).
+    let (obs, act, n) = (12, 3, 256);
+    let mut rng = crate::rng::stream(3, crate::rng::Stream::Sample);
+    let mut batch = crate::buffer::Batch::new(n, obs, act);
+    for v in batch.obs.iter_mut().chain(batch.next_obs.iter_mut()).chain(batch.action.iter_mut()).chain(batch.reward.iter_mut()) {
+        *v = rand::Rng::gen_range(&mut rng, -1.0..1.0);
+    }
+    let run = |threads: usize| {
+        let cfg = SacConfig { hidden: vec![128, 128], batch: n, buffer_size: n, threads, ..SacConfig::default() };
+        let mut sac = Sac::new(obs, act, &cfg, 4).expect("valid");
+        for _ in 0..3 {
+            sac.update(&batch).expect("fits");
+        }
+        sac.actor.net.params.iter().chain(&sac.critics[0].net.params).map(|v| v.to_bits()).collect::<Vec<u32>>()
+    };
+    let two = run(2);
+    assert_eq!(two, run(2), "the same thread count replays bit for bit");
+    assert_eq!(run(1), run(1));
+}
