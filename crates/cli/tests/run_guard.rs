@@ -189,3 +189,18 @@ fn a_kill_at_any_write_of_a_checkpoint_resumes_to_the_uninterrupted_rows_and_pol
         }
     }
 }
+
+#[test]
+fn set_overrides_reach_the_resolved_config_and_bad_ones_are_named() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &run, &["--set", "training.horizon=30"]);
+    assert!(ok, "{stderr}");
+    let stored = std::fs::read_to_string(run.join("config.toml")).unwrap();
+    assert!(stored.contains("horizon = 30"), "the resolved config in the run holds the override");
+    let csv = std::fs::read_to_string(run.join("reach").join("train.csv")).unwrap();
+    assert!(csv.lines().nth(1).unwrap().starts_with("0,30,30,"), "episodes of 30 steps: {csv}");
+    let o = Command::new(BIN).args(["eval", "door", "--episodes", "1", "--set", "training.horizon=abc"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("horizon"), "{stderr}");
+}

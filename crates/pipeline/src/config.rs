@@ -170,6 +170,11 @@ pub struct RunConfig {
     pub chains: ChainsConfig,
 }
 
+/// The key of a config file naming the file it extends.
+pub const EXTENDS_KEY: &str = "extends";
+/// How many `extends` a chain of config files may hold.
+pub const MAX_EXTENDS_DEPTH: usize = 8;
+
 /// A configuration that cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -191,11 +196,30 @@ impl RunConfig {
     /// # Errors
     /// [`ConfigError`] naming the file and the offending key.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        Self::load_extending(path, 0)
+    }
+
+    /// [`RunConfig::load`] of a file that may say `extends = "<file>"` (relative to itself): that file's
+    /// resolved config is the base the rest of this one is laid over.
+    fn load_extending(path: &Path, depth: usize) -> Result<Self, ConfigError> {
         let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
-        Self::from_toml(&text).map_err(|e| match e {
-            ConfigError::Parse { message, .. } => ConfigError::Parse { path: path.display().to_string(), message },
+        let parse = |message: String| ConfigError::Parse { path: path.display().to_string(), message };
+        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| parse(e.to_string()))?;
+        let base = match table.remove(EXTENDS_KEY) {
+            None => RunConfig::default(),
+            Some(toml::Value::String(file)) if depth < MAX_EXTENDS_DEPTH => {
+                Self::load_extending(&path.parent().unwrap_or(Path::new(".")).join(file), depth + 1)?
+            }
+            Some(toml::Value::String(_)) => return Err(parse(format!("`extends` nests deeper than {MAX_EXTENDS_DEPTH} files (a cycle?)"))),
+            Some(_) => return Err(parse("`extends` must be a file name".into())),
+        };
+        let merged = crate::config_merge::over(&base, table).map_err(|e| match e {
+            ConfigError::Invalid { key, reason } => ConfigError::Invalid { key, reason: format!("{reason} (in {})", path.display()) },
             other => other,
-        })
+        })?;
+        let cfg: RunConfig = toml::Value::Table(merged).try_into().map_err(|e: toml::de::Error| parse(e.to_string()))?;
+        cfg.validate()?;
+        Ok(cfg)
     }
 
     /// Parses and validates TOML text.

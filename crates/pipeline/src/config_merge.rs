@@ -14,8 +14,14 @@ pub const REPLACE_KEY: &str = "replace";
 /// # Errors
 /// [`ConfigError::Invalid`] for a chain entry without a name or naming a stage the default chain lacks, or a
 /// `replace` that is not a boolean.
-pub fn over_defaults(mut user: Table) -> Result<Table, ConfigError> {
-    let Value::Table(mut merged) = Value::try_from(RunConfig::default()).expect("the default config serialises") else {
+pub fn over_defaults(user: Table) -> Result<Table, ConfigError> {
+    over(&RunConfig::default(), user)
+}
+
+/// `user` laid over `base` as over the defaults ([`over_defaults`]): a chain entry overrides the stage of
+/// that name in `base`'s chain.
+pub fn over(base: &RunConfig, mut user: Table) -> Result<Table, ConfigError> {
+    let Value::Table(mut merged) = Value::try_from(base).expect("the config serialises") else {
         unreachable!("a struct serialises to a table")
     };
     let user_chains = user.remove("chains");
@@ -129,4 +135,54 @@ pub fn chain_origins(cfg: &RunConfig, task: TaskKind) -> Option<Vec<(String, Sta
 
 fn invalid(key: impl Into<String>, reason: impl Into<String>) -> ConfigError {
     ConfigError::Invalid { key: key.into(), reason: reason.into() }
+}
+
+/// `cfg` with `key=value` overrides (`train|eval|render --set`). The key is a dotted path into the config
+/// (`sac.gamma`, `training.horizon`); a chain stage is addressed by its name, `chains.<task>.<stage>.<key>`
+/// (`chains.door.reach.skill.k_distance`). The value is TOML (`0.98`, `[128, 128]`, `"open"`); anything that
+/// does not parse as TOML is taken as a string.
+///
+/// # Errors
+/// [`ConfigError::Invalid`] naming the override that has no `=`, addresses no stage, or gives a value the
+/// config refuses.
+pub fn with_overrides(cfg: &RunConfig, sets: &[String]) -> Result<RunConfig, ConfigError> {
+    if sets.is_empty() {
+        return Ok(cfg.clone());
+    }
+    let Value::Table(mut table) = Value::try_from(cfg).expect("config serialises") else { unreachable!("a struct serialises to a table") };
+    if let Some(Value::Table(chains)) = table.get_mut("chains") {
+        chains.insert(REPLACE_KEY.into(), Value::Boolean(true));
+    }
+    for set in sets {
+        let (key, raw) = set.split_once('=').ok_or_else(|| invalid(set.as_str(), "--set takes key=value"))?;
+        let value = format!("v = {raw}").parse::<Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| Value::String(raw.to_string()));
+        let mut path: Vec<String> = key.trim().split('.').map(str::to_string).collect();
+        if path.len() > 1 && path[0] == "chains" {
+            path[1] = path[1].replace('-', "_");
+        }
+        let path: Vec<&str> = path.iter().map(String::as_str).collect();
+        set_path(&mut table, &path, value).map_err(|reason| invalid(format!("--set {key}"), reason))?;
+    }
+    RunConfig::from_table(table)
+}
+
+fn set_path(table: &mut Table, path: &[&str], value: Value) -> Result<(), String> {
+    let [first, rest @ ..] = path else { return Err("empty key".into()) };
+    if rest.is_empty() {
+        table.insert((*first).to_string(), value);
+        return Ok(());
+    }
+    match table.entry((*first).to_string()).or_insert_with(|| Value::Table(Table::new())) {
+        Value::Table(t) => set_path(t, rest, value),
+        Value::Array(stages) => {
+            let [stage, rest @ ..] = rest else { unreachable!("rest is not empty") };
+            let found = stages.iter_mut().find(|s| s.get("name").and_then(Value::as_str) == Some(stage));
+            match (found, rest.is_empty()) {
+                (Some(Value::Table(t)), false) => set_path(t, rest, value),
+                (Some(_), true) => Err(format!("give a key of stage '{stage}', e.g. chains.<task>.{stage}.episodes")),
+                _ => Err(format!("no stage '{stage}' in `{first}`")),
+            }
+        }
+        _ => Err(format!("`{first}` is not a table")),
+    }
 }

@@ -62,3 +62,35 @@ fn a_resolved_config_loads_back_to_itself() {
     let again = RunConfig::from_toml(&cfg.to_toml()).unwrap();
     assert_eq!(again, cfg, "to_toml writes `replace = true`, so a shortened or renamed chain survives");
 }
+
+#[test]
+fn set_overrides_address_keys_and_stages_by_name_and_name_bad_ones() {
+    use skillchain_pipeline::config_merge::with_overrides;
+    let base = RunConfig::default();
+    let sets = ["sac.gamma=0.98", "sac.hidden=[128, 128]", "chains.door.reach.skill.k_distance=-1.0", "chains.nut-round.assemble.episodes=5"].map(String::from);
+    let cfg = with_overrides(&base, &sets).unwrap();
+    assert_eq!((cfg.sac.gamma, cfg.sac.hidden.clone()), (0.98, vec![128, 128]));
+    let Skill::Reach(r) = &cfg.chains.door[0].skill else { panic!("reach") };
+    assert_eq!(r.k_distance, -1.0);
+    assert_eq!(cfg.chains.nut_round[4].episodes, Some(5));
+    assert_eq!(cfg.chains.door[1..], base.chains.door[1..]);
+    for (bad, needle) in [("sac.gamma", "key=value"), ("chains.door.knock.episodes=3", "no stage 'knock'"), ("sac.gamma=2.0", "gamma"), ("sac.gama=0.9", "gama")] {
+        let err = with_overrides(&base, &[bad.to_string()]).unwrap_err().to_string();
+        assert!(err.contains(needle), "--set {bad}: {err}");
+    }
+}
+
+#[test]
+fn a_config_extends_another_file_and_stores_only_what_it_changes() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("base.toml"), "[sac]\ngamma = 0.98\nbatch = 64\n").unwrap();
+    std::fs::write(tmp.path().join("child.toml"), "extends = \"base.toml\"\n[sac]\nbatch = 32\n").unwrap();
+    let cfg = RunConfig::load(&tmp.path().join("child.toml")).unwrap();
+    assert_eq!((cfg.sac.gamma, cfg.sac.batch), (0.98, 32), "the base's keys, then the child's");
+    std::fs::write(tmp.path().join("loop.toml"), "extends = \"loop.toml\"\n").unwrap();
+    let err = RunConfig::load(&tmp.path().join("loop.toml")).unwrap_err().to_string();
+    assert!(err.contains("extends") && err.contains("cycle"), "{err}");
+    std::fs::write(tmp.path().join("missing.toml"), "extends = \"nowhere.toml\"\n").unwrap();
+    let err = RunConfig::load(&tmp.path().join("missing.toml")).unwrap_err().to_string();
+    assert!(err.contains("nowhere.toml"), "{err}");
+}

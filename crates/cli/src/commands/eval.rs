@@ -4,6 +4,7 @@ use skillchain_pipeline::config_merge::chain_origins;
 use super::common::{at_least_one, policy_source, PolicySource, StageProgress};
 use anyhow::Context;
 use clap::Args;
+use skillchain_pipeline::config_merge::with_overrides;
 use skillchain_pipeline::eval::{evaluate, EvalRequest};
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
@@ -38,11 +39,16 @@ pub struct EvalArgs {
     /// Print the JSON report instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Override one config key, e.g. `--set sac.gamma=0.98` or `--set chains.door.reach.episodes=500`
+    /// (repeatable; applied after the config or recipe).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Evaluates and prints the report.
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
-    let PolicySource { dir, cfg, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
+    let PolicySource { dir, cfg: stored, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
+    let cfg = with_overrides(&stored, &args.set)?;
     let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
     if let Some(origins) = chain_origins(&cfg, args.task) {
         let stages: Vec<String> = origins.iter().map(|(name, o)| format!("{name} ({})", origin_name(o))).collect();

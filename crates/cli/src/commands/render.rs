@@ -2,6 +2,7 @@
 use super::common::{at_least_one, policy_source, PolicySource};
 use anyhow::Context;
 use clap::Args;
+use skillchain_pipeline::config_merge::with_overrides;
 use skillchain_pipeline::animation::{render_chain, RenderRequest};
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
@@ -38,11 +39,16 @@ pub struct RenderArgs {
     /// Keep every n-th control step (20 Hz / n frames per second).
     #[arg(long, default_value_t = 2, value_parser = at_least_one)]
     pub frame_every: usize,
+    /// Override one config key, e.g. `--set sac.gamma=0.98` or `--set chains.door.reach.episodes=500`
+    /// (repeatable; applied after the config or recipe).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Renders and prints a one-line summary.
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let PolicySource { dir, cfg, .. } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
+    let PolicySource { dir, cfg: stored, .. } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
+    let cfg = with_overrides(&stored, &args.set)?;
     let req = RenderRequest {
         task: args.task, cfg: &cfg, policies_dir: &dir, seed: args.seed, episodes: args.episodes,
         width: args.width, height: args.height, frame_every: args.frame_every,

@@ -3,6 +3,7 @@ use super::common::{at_least_one, check_memory, load_recipe, resolve_config, Sta
 use super::run_guard::check_run_dir;
 use anyhow::{bail, Context};
 use clap::Args;
+use skillchain_pipeline::config_merge::with_overrides;
 use skillchain_pipeline::recipe::RECIPE_FILE;
 use skillchain_pipeline::store::{init_run_dir, write_atomic};
 use skillchain_pipeline::train::{train_stage, TrainRequest};
@@ -49,6 +50,10 @@ pub struct TrainArgs {
     /// (critics fresh; keep the actor fixed for the first `sac.actor_warmup_updates` updates).
     #[arg(long, requires = "stage", value_name = "POLICIES_DIR")]
     pub warm_start: Option<PathBuf>,
+    /// Override one config key, e.g. `--set sac.gamma=0.98` or `--set chains.door.reach.episodes=500`
+    /// (repeatable; applied after the config or recipe).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Trains the requested stages.
@@ -57,7 +62,7 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         let ts = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
         PathBuf::from("runs").join(format!("{}__sac__{}__{}", args.task, args.seed, ts))
     });
-    let recipe = match (&args.recipe, args.resume && out.join(RECIPE_FILE).exists()) {
+    let mut recipe = match (&args.recipe, args.resume && out.join(RECIPE_FILE).exists()) {
         (Some(name), _) => Some(load_recipe(args.task, name)?),
         (None, true) => Some(load_recipe(args.task, &out.join(RECIPE_FILE).display().to_string())?),
         (None, false) => None,
@@ -66,6 +71,12 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         Some(r) => r.base.clone(),
         None => resolve_config(args.config.as_deref(), args.resume.then_some(out.as_path()))?,
     };
+    let cfg = with_overrides(&cfg, &args.set)?;
+    if let Some(r) = recipe.as_mut() {
+        for plan in &mut r.plans {
+            plan.cfg = with_overrides(&plan.cfg, &args.set)?;
+        }
+    }
     let stages = cfg.chains.of(args.task);
     let selected: Vec<usize> = match &args.stage {
         Some(name) => match stages.iter().position(|s| &s.name == name) {
