@@ -59,6 +59,10 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
     assert_eq!(report["stages"][0]["trials"].as_array().unwrap().len(), 2);
     let mean = report["chain"]["mean"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&mean));
+    // A 6-episode reach fails: its failed episodes' end states are summarised.
+    let failures = &report["stages"][0]["failures"];
+    assert_eq!(failures["episodes"], 6, "{report}");
+    assert!(failures["median"]["xy_error_m"].as_f64().unwrap() > 0.0, "{failures}");
     let (ok, stdout, _) = run(&["plot", &run_dir.to_string_lossy(), &run_dir.to_string_lossy(), "--out", &tmp.path().to_string_lossy()]);
     assert!(ok && stdout.contains("reach.png"), "{stdout}");
 }

@@ -14,6 +14,7 @@ use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
 use skillchain_tasks::chains::StageConfig;
+use skillchain_tasks::diagnose::facts;
 use skillchain_tasks::protocol::protocol_of;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
@@ -62,6 +63,46 @@ pub struct StageRates {
     /// The stage's rate over the episodes in which every earlier stage succeeded: the paper's protocol
     /// (Remark 1). The same as `trials`/`mean` unless an earlier stage may fail.
     pub after_successes: Rates,
+    /// Where the stage's failed episodes ended (all trials): the median of each hand-over fact
+    /// (`skillchain_tasks::diagnose`); absent when it never failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failures: Option<FailureFacts>,
+}
+
+/// The end states of a stage's failed episodes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailureFacts {
+    pub episodes: usize,
+    /// Fact name → median over the failed episodes.
+    pub median: std::collections::BTreeMap<&'static str, f64>,
+}
+
+/// The stage-end facts of every failed first attempt, per stage.
+#[derive(Debug, Default)]
+struct FailureLog {
+    ends: Vec<Vec<Vec<(&'static str, f64)>>>,
+}
+
+impl FailureLog {
+    fn record(&mut self, stages: &[StageConfig], run: &ChainRun, ends: &[Vec<(&'static str, f64)>]) {
+        self.ends.resize(stages.len(), Vec::new());
+        for (k, o) in run.first.iter().enumerate() {
+            if !o.success {
+                self.ends[k].push(ends[k].clone());
+            }
+        }
+    }
+
+    fn summary(&self, k: usize) -> Option<FailureFacts> {
+        let ends = self.ends.get(k).filter(|e| !e.is_empty())?;
+        let mut median = std::collections::BTreeMap::new();
+        for (i, (name, _)) in ends[0].iter().enumerate() {
+            let mut v: Vec<f64> = ends.iter().filter_map(|e| e.get(i).map(|f| f.1)).collect();
+            v.sort_by(f64::total_cmp);
+            median.insert(*name, v[v.len() / 2]);
+        }
+        Some(FailureFacts { episodes: ends.len(), median })
+    }
 }
 
 /// Per-stage, per-trial counts of one evaluation.
@@ -157,14 +198,17 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     let (n, mut policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
     let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
     let mut tally = Tally::new(stages.len(), req.trials);
+    let mut failures = FailureLog::default();
     let (mut chain, mut saved) = (vec![0u64; req.trials], vec![0u64; req.trials]);
     let mut unstable = 0;
     let limits = StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) };
     for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
-            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |_, _, _| {})?;
+            let mut ends = vec![Vec::new(); stages.len()];
+            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |e, k, _| ends[k] = facts(&stages[k].skill, &e.quantities()))?;
             tally.record(trial, stages, &run);
+            failures.record(stages, &run, &ends);
             unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));
             let chain_ok = n == stages.len() && run.passed(stages, n);
             chain[trial] += u64::from(chain_ok);
@@ -181,7 +225,7 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
             let clean: Vec<f64> = (0..req.trials).map(|t| rate(tally.clean_successes[k][t], tally.clean_attempts[k][t])).collect();
             let after_successes = Rates { mean: mean(&clean), trials: clean };
             let (attempts, continued, retried) = (tally.attempts[k].clone(), tally.continued[k].clone(), tally.retried[k].clone());
-            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), learned: s.skill.is_learned(), trained: k < n, mean: mean(&trials), trials, attempts, continued, retried, after_successes }
+            StageRates { name: s.name.clone(), kind: kind_name(s.skill.is_learned()), learned: s.skill.is_learned(), trained: k < n, mean: mean(&trials), trials, attempts, continued, retried, after_successes, failures: failures.summary(k) }
         })
         .collect();
     let chain_trials: Vec<f64> = chain.iter().map(|&c| rate(c, req.episodes as u64)).collect();

@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod chains;
 pub mod config;
+pub mod diagnose;
 pub mod env;
 pub mod objects;
 pub mod protocol;

@@ -292,3 +292,30 @@ fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
     }
     assert!(s.validate().unwrap_err().contains("clearance.k"));
 }
+
+#[test]
+fn hand_over_facts_measure_the_end_state_against_the_stage_target() {
+    use skillchain_tasks::diagnose::facts;
+    let s = skill(TaskKind::NutRound, "assemble");
+    // Peg at (0.23, 0.10, 0.85): a nut 3 cm off in x, 4 cm in y and 2 cm up, pitched 0.3 rad.
+    let mut q = nut_q([0.0; 3], [0.26, 0.14, 0.87], 0.0);
+    if let Objects::Nut { nut, .. } = &mut q.objects {
+        nut.quat = [(0.15f64).cos(), (0.15f64).sin(), 0.0, 0.0];
+    }
+    let f: std::collections::HashMap<_, _> = facts(&s, &q).into_iter().collect();
+    assert_relative_eq!(f["nut_xy_to_peg_m"], 0.05, epsilon = 1e-12);
+    assert_relative_eq!(f["nut_z_above_peg_origin_m"], 0.02, epsilon = 1e-12);
+    assert_relative_eq!(f["nut_tilt_rad"], 0.3, epsilon = 1e-9);
+    assert_eq!(f["grasping"], 0.0);
+    let reach = skill(TaskKind::Door, "reach");
+    let f: std::collections::HashMap<_, _> = facts(&reach, &door_q([0.03, 0.04, 1.0], [0.0, 0.0, 0.9], 0.0, 0.0)).into_iter().collect();
+    assert_relative_eq!(f["xy_error_m"], 0.05, epsilon = 1e-12);
+    assert_relative_eq!(f["z_error_m"], 0.1 - reach_offset_z(&reach), epsilon = 1e-12);
+}
+
+fn reach_offset_z(s: &Skill) -> f64 {
+    match s {
+        Skill::Reach(r) => r.offset[2],
+        _ => 0.0,
+    }
+}
