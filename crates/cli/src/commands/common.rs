@@ -126,6 +126,7 @@ impl StageProgress {
         let elapsed = self.started.elapsed().as_secs_f64();
         let eta_s = if done > 0.0 { (elapsed * (1.0 - done) / done).round() } else { f64::NAN };
         let success_rate = moving.map(|(_, rate)| format!("{rate:.3}"));
+        let env_steps = (env_steps > 0).then_some(env_steps);
         tracing::info!(stage = %self.stage, episode = episode + 1, of = self.episodes, env_steps, success_rate, eta_s, "progress");
     }
 
