@@ -18,6 +18,15 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.8),
     ("stack", "chain", 0.7),
+    // Seed 1 of the round nut's paper recipe, far below the paper's tables (1 x 500: chain 11.80 %); the
+    // smoke episodes score reach-above 1.0, align 1.0, reach-handle 0.6, grasp 1.0, assemble 1 of 6, chain
+    // 1 of 10.
+    ("nut-round", "reach-above", 0.9),
+    ("nut-round", "align", 0.9),
+    ("nut-round", "reach-handle", 0.5),
+    ("nut-round", "grasp", 0.9),
+    ("nut-round", "assemble", 0.15),
+    ("nut-round", "chain", 0.1),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
@@ -26,9 +35,9 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
 /// task) score and above what they scored before the scripted corrections they guard (RESULTS.md has the
 /// full 4 x 500 evaluations: door chain 100 %, stack 99.55 %, nut-round 96.35 %, nut-square 85.35 %). The
 /// door grasp and chain fail without the grasp's centring under the shipped reach (smoke: grasp 0.6, chain 0.5); the square
-/// put fails without its levelling (session 9 smoke: 5 of 7 puts seated against 6 of 7); since session 11 it
-/// also runs after failed assemblies. With the session-13 square assembly the put seats 8 of 10 and the
-/// chain scores 0.8 (the session-6 assembly: put 0.6, chain 0.7; both assemble 0.8).
+/// put fails without its levelling (smoke: 5 of 7 puts seated against 6 of 7) and also runs after failed
+/// assemblies. With the shipped square assembly the put seats 8 of 10 and the chain scores 0.8 (an earlier
+/// assembly: put 0.6, chain 0.7; both assemble 0.8).
 const FLOORS: &[(&str, &str, f64)] = &[
     ("door", "reach", 0.9),
     ("door", "grasp", 0.9),

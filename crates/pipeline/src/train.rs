@@ -56,7 +56,7 @@ pub struct StageSummary {
     pub task: String,
     pub stage: String,
     /// The run's master seed (`train --seed`), so that a stage copied into another run keeps its provenance
-    /// (absent in summaries written before session 8).
+    /// (absent in older summaries).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
     pub episodes: u64,
