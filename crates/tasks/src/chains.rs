@@ -86,23 +86,16 @@ const REACH_K: [f64; 3] = [-2.0, -2.0, -1.0];
 /// Eq. 15-17, 19, 20: (1.25e-4, 1.25e-4, 1.75e-4).
 const REACH_SUCCESS: [f64; 3] = [1.25e-4, 1.25e-4, 1.75e-4];
 
-fn stage(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
-    let episodes = paper_budget(name, &skill);
-    StageConfig { name: name.into(), skill, gripper, episodes, continue_on_failure: false, retry: None, horizon: None, terminate_on_success: None }
+/// A learned stage with its episode budget (the paper's, section 5).
+fn learned(name: &str, skill: Skill, gripper: GripperMode, episodes: usize) -> StageConfig {
+    debug_assert!(skill.is_learned(), "{name} is scripted");
+    StageConfig { name: name.into(), skill, gripper, episodes: Some(episodes), continue_on_failure: false, retry: None, horizon: None, terminate_on_success: None }
 }
 
-/// The paper's episode budget of each learned stage (section 5).
-fn paper_budget(name: &str, skill: &Skill) -> Option<usize> {
-    if !skill.is_learned() {
-        return None;
-    }
-    Some(match (name, skill) {
-        ("reach", Skill::Reach(r)) if r.target == ReachTarget::DoorHandle => 3000,
-        ("reach" | "reach-over", _) => 5000,
-        ("reach-handle", _) => 6000,
-        ("assemble", _) => 10000,
-        _ => 2000,
-    })
+/// A scripted stage (no training budget).
+fn scripted(name: &str, skill: Skill, gripper: GripperMode) -> StageConfig {
+    debug_assert!(!skill.is_learned(), "{name} is learned");
+    StageConfig { name: name.into(), skill, gripper, episodes: None, continue_on_failure: false, retry: None, horizon: None, terminate_on_success: None }
 }
 
 fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3], require_grasp: bool) -> Skill {
@@ -122,32 +115,35 @@ pub fn default_chain(task: TaskKind) -> Vec<StageConfig> {
     use GripperMode::{Closed, Open};
     match task {
         TaskKind::Door => vec![
-            stage("reach", reach(ReachTarget::DoorHandle, [0.0; 3], DOOR_REACH_K, DOOR_REACH_SUCCESS, false), Open),
-            stage("grasp", grasp(), Closed),
+            // Section 5: door reach 3000 episodes, turn and pull 2000 each.
+            learned("reach", reach(ReachTarget::DoorHandle, [0.0; 3], DOOR_REACH_K, DOOR_REACH_SUCCESS, false), Open, 3000),
+            scripted("grasp", grasp(), Closed),
             // Table 3 / Eq. 13: handle to 5 pi/12, K_o = -10, (err)^2 < 0.0025.
-            stage("turn", Skill::Turn(AngleSkill { angle: DoorAngle::Handle, target: 5.0 * PI / 12.0, k: -10.0, success_sq: 0.0025 }), Closed),
+            learned("turn", Skill::Turn(AngleSkill { angle: DoorAngle::Handle, target: 5.0 * PI / 12.0, k: -10.0, success_sq: 0.0025 }), Closed, 2000),
             // Table 3 / Eq. 14: hinge to pi/6, K_o = -10, (err)^2 < 0.02.
-            stage("pull", Skill::Turn(AngleSkill { angle: DoorAngle::Hinge, target: PI / 6.0, k: -10.0, success_sq: 0.02 }), Closed),
+            learned("pull", Skill::Turn(AngleSkill { angle: DoorAngle::Hinge, target: PI / 6.0, k: -10.0, success_sq: 0.02 }), Closed, 2000),
         ],
         TaskKind::Stack => vec![
-            stage("reach", reach(ReachTarget::Block, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
-            stage("grasp", grasp(), Closed),
+            // Section 5: both stack reaches 5000 episodes.
+            learned("reach", reach(ReachTarget::Block, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open, 5000),
+            scripted("grasp", grasp(), Closed),
             // "Over the base block": the held 4 cm cube's centre 5 cm above the 5 cm cube's centre.
-            stage("reach-over", reach(ReachTarget::BaseBlock, [0.0, 0.0, 0.05], REACH_K, REACH_SUCCESS, true), Closed),
-            stage("put", put(PutCheck::Stacked, 0.02, 0.005), Open),
+            learned("reach-over", reach(ReachTarget::BaseBlock, [0.0, 0.0, 0.05], REACH_K, REACH_SUCCESS, true), Closed, 5000),
+            scripted("put", put(PutCheck::Stacked, 0.02, 0.005), Open),
         ],
         TaskKind::NutSquare | TaskKind::NutRound => {
             let symmetry = if task == TaskKind::NutSquare { PI / 2.0 } else { 2.0 * PI };
             vec![
                 // "Above the nut handle": 10 cm over it.
-                stage("reach-above", reach(ReachTarget::NutHandle, [0.0, 0.0, 0.1], REACH_K, REACH_SUCCESS, false), Open),
+                // Section 5: reach-above and align 2000 episodes, reach-handle 6000, assemble 10 000.
+                learned("reach-above", reach(ReachTarget::NutHandle, [0.0, 0.0, 0.1], REACH_K, REACH_SUCCESS, false), Open, 2000),
                 // Eq. 10 / 18.
-                stage("align", Skill::Align(AlignSkill { k_pitch: -1.0, k_yaw: -1.0, success_pitch_sq: 0.01, success_yaw_sq: 0.001 }), Open),
-                stage("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open),
-                stage("grasp", grasp(), Closed),
+                learned("align", Skill::Align(AlignSkill { k_pitch: -1.0, k_yaw: -1.0, success_pitch_sq: 0.01, success_yaw_sq: 0.001 }), Open, 2000),
+                learned("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open, 6000),
+                scripted("grasp", grasp(), Closed),
                 // Eq. 11 / 20.
-                stage("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None, clearance: None }), Closed),
-                stage("put", put(PutCheck::Seated, 0.03, 0.05), Open),
+                learned("assemble", Skill::Assemble(AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None, clearance: None }), Closed, 10000),
+                scripted("put", put(PutCheck::Seated, 0.03, 0.05), Open),
             ]
         }
     }

@@ -188,7 +188,11 @@ pub enum Skill {
 impl Skill {
     /// True for skills trained with SAC; grasp, orient, recentre, realign and put are scripted.
     pub fn is_learned(&self) -> bool {
-        !matches!(self, Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_))
+        // Exhaustive, so that a new kind must be classified here.
+        match self {
+            Skill::Reach(_) | Skill::Turn(_) | Skill::Align(_) | Skill::Assemble(_) => true,
+            Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => false,
+        }
     }
 
     /// Whether the skill fits a scene, judged from one state of it: a learned skill needs the objects its
