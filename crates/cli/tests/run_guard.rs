@@ -204,3 +204,41 @@ fn set_overrides_reach_the_resolved_config_and_bad_ones_are_named() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && stderr.contains("horizon"), "{stderr}");
 }
+
+#[test]
+fn a_failed_training_marks_its_run_and_eval_warns() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The reach never succeeds in 2 episodes, so the second stage's start pool cannot be filled.
+    let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 2\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
+    let config = common::TINY.replace("early_stop_window = 50", "early_stop_window = 50\nstart_pool_size = 2\nstart_pool_max_attempts_per_state = 2") + later;
+    let run = tmp.path().join("run");
+    let (ok, _, stderr) = train(tmp.path(), &config, &run, &[]);
+    assert!(!ok, "{stderr}");
+    let failed: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(run.join("failed.json")).expect("failed.json")).unwrap();
+    assert_eq!(failed["stage"], "reach-again");
+    assert!(failed["error"].as_str().unwrap().contains("succeeded only"), "{failed}");
+    let o = Command::new(BIN).args(["eval", "stack", "--policies", &run.to_string_lossy(), "--episodes", "1", "--trials", "1"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && stderr.contains("training failed"), "{stderr}");
+    let (_, _, _) = train(tmp.path(), common::TINY, &run, &["--force"]);
+    assert!(!run.join("failed.json").exists(), "a later train removes the mark");
+}
+
+#[test]
+fn progress_goes_to_stderr_as_lines_when_it_is_not_a_terminal() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("cfg.toml");
+    std::fs::write(&cfg, common::TINY).unwrap();
+    let out = tmp.path().join("run");
+    let o = Command::new(BIN)
+        .args(["train", "stack", "--config", &cfg.to_string_lossy(), "--out", &out.to_string_lossy(), "--seed", "5", "--episodes", "4"])
+        .env("SKILLCHAIN_TEST_PROGRESS_EVERY_MS", "0")
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = stderr.lines().filter(|l| l.contains("progress") && l.contains("stage=reach")).collect();
+    assert!(o.status.success() && lines.len() >= 3, "{stderr}");
+    assert!(lines[0].contains("episode=") && lines[0].contains("env_steps=") && lines[0].contains("success_rate=") && lines[0].contains("eta_s="), "{}", lines[0]);
+    assert!(!stderr.contains('\x1b'), "NO_COLOR: {stderr}");
+}

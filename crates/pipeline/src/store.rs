@@ -10,6 +10,9 @@ use skillchain_tasks::chains::StageConfig;
 use skillchain_tasks::TaskKind;
 use std::path::{Path, PathBuf};
 
+/// Written into a run directory whose training failed: `{"stage": …, "error": …}`; removed by the next
+/// `train` into it.
+pub const FAILED_FILE: &str = "failed.json";
 /// File name of a stage's exported policy.
 pub const POLICY_FILE: &str = "policy.safetensors";
 /// File name of the resolved configuration.

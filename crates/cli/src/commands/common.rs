@@ -92,6 +92,12 @@ pub struct StageProgress {
 /// Interval of the progress lines when stderr is not a terminal.
 pub const PROGRESS_EVERY: Duration = Duration::from_secs(10);
 
+/// [`PROGRESS_EVERY`], or `SKILLCHAIN_TEST_PROGRESS_EVERY_MS` milliseconds (a test hook, so that a test sees
+/// lines without training for 10 s).
+fn progress_interval() -> Duration {
+    std::env::var("SKILLCHAIN_TEST_PROGRESS_EVERY_MS").ok().and_then(|v| v.parse().ok()).map_or(PROGRESS_EVERY, Duration::from_millis)
+}
+
 impl StageProgress {
     pub fn new(stage: &str, episodes: u64, max_env_steps: Option<u64>) -> Self {
         let bar = std::io::stderr().is_terminal().then(|| {
@@ -118,7 +124,7 @@ impl StageProgress {
             }
             return;
         }
-        if self.last_line.elapsed() < PROGRESS_EVERY {
+        if self.last_line.elapsed() < progress_interval() {
             return;
         }
         self.last_line = Instant::now();

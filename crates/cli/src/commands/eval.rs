@@ -49,6 +49,9 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     let PolicySource { dir, cfg: stored, recipe } = policy_source(args.task, args.recipe.as_deref(), args.policies.as_deref(), args.config.as_deref())?;
     let cfg = with_overrides(&stored, &args.set)?;
+    if let Ok(failed) = std::fs::read_to_string(dir.join(skillchain_pipeline::store::FAILED_FILE)) {
+        tracing::warn!(run = %dir.display(), %failed, "this run's training failed; its later stages are untrained (`train --resume` continues it)");
+    }
     let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
     if let Some(origins) = chain_origins(&cfg, args.task) {
         let stages: Vec<String> = origins.iter().map(|(name, o)| format!("{name} ({})", origin_name(o))).collect();

@@ -5,7 +5,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use skillchain_pipeline::config_merge::with_overrides;
 use skillchain_pipeline::recipe::RECIPE_FILE;
-use skillchain_pipeline::store::{init_run_dir, write_atomic};
+use skillchain_pipeline::store::{init_run_dir, write_atomic, FAILED_FILE};
 use skillchain_pipeline::train::{train_stage, TrainRequest};
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
@@ -93,6 +93,10 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
     }
     check_run_dir(&out, args.task, args.seed, &cfg, &names, args.resume, args.force)?;
     init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
+    match std::fs::remove_file(out.join(FAILED_FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e).with_context(|| format!("clearing {}", out.join(FAILED_FILE).display())),
+        _ => {}
+    }
     if let Some(r) = &recipe {
         write_atomic(&out.join(RECIPE_FILE), r.text.as_bytes()).with_context(|| format!("preparing {}", out.display()))?;
     }
@@ -107,11 +111,26 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         let max_env_steps = args.max_steps.or(recipe_budget);
         let req = TrainRequest { task: args.task, stage_index: i, cfg: stage_cfg, run_dir: &out, episodes, max_env_steps, seed: args.seed, resume: args.resume, warm_start: args.warm_start.as_deref() };
         let mut progress = StageProgress::new(&stage.name, episodes as u64, max_env_steps);
-        let summary = train_stage(&req, &mut |log, stats| progress.episode(log.episode, log.env_steps, Some((stats.mean_return(), stats.success_rate()))))
-            .with_context(|| format!("training stage '{}'", stage.name))?;
+        let summary = match train_stage(&req, &mut |log, stats| progress.episode(log.episode, log.env_steps, Some((stats.mean_return(), stats.success_rate())))) {
+            Ok(summary) => summary,
+            Err(e) => {
+                let e = anyhow::Error::new(e).context(format!("training stage '{}'", stage.name));
+                mark_failed(&out, &stage.name, &e);
+                return Err(e);
+            }
+        };
         progress.finish();
         summaries.push(summary);
     }
     println!("{}", serde_json::json!({ "run_dir": out.display().to_string(), "recipe": recipe.as_ref().map(|r| r.name.as_str()), "stages": summaries }));
     Ok(())
+}
+
+/// Marks a run whose training failed (`failed.json`: the stage and the error), so that `eval` of it warns
+/// and a later `train --resume` (which removes the mark) knows where it stopped.
+fn mark_failed(out: &std::path::Path, stage: &str, e: &anyhow::Error) {
+    let record = serde_json::json!({ "stage": stage, "error": format!("{e:#}") });
+    if let Err(w) = write_atomic(&out.join(FAILED_FILE), record.to_string().as_bytes()) {
+        tracing::warn!(%w, "could not mark the run as failed");
+    }
 }
