@@ -242,3 +242,13 @@ fn progress_goes_to_stderr_as_lines_when_it_is_not_a_terminal() {
     assert!(lines[0].contains("episode=") && lines[0].contains("env_steps=") && lines[0].contains("success_rate=") && lines[0].contains("eta_s="), "{}", lines[0]);
     assert!(!stderr.contains('\x1b'), "NO_COLOR: {stderr}");
 }
+
+#[test]
+fn training_into_the_shipped_policies_is_refused_without_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).unwrap();
+    let target = repo.join("policies").join("stack").join("never-trained-here");
+    let (ok, _, stderr) = train(tmp.path(), common::TINY, &target, &[]);
+    assert!(!ok && stderr.contains("shipped policies") && stderr.contains("--force"), "{stderr}");
+    assert!(!target.exists(), "nothing written into policies/");
+}

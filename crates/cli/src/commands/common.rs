@@ -34,6 +34,23 @@ fn in_repo(rel: &Path) -> PathBuf {
     repo.join(rel)
 }
 
+/// Refuses a `train --out` inside the repository's shipped `policies/` (or `./policies/`) unless `force`:
+/// shipping is copying a finished run there, on purpose.
+pub fn refuse_shipped_policies(out: &Path, force: bool) -> anyhow::Result<()> {
+    if force {
+        return Ok(());
+    }
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("crates/cli lies two levels down");
+    let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let out = absolute(out);
+    for shipped in [repo.join("policies"), absolute(Path::new("policies"))] {
+        if out.starts_with(&shipped) {
+            bail!("{} is inside the shipped policies ({}): train into runs/ and copy the finished run there, or pass --force", out.display(), shipped.display());
+        }
+    }
+    Ok(())
+}
+
 /// The policies shipped for a task's recipe: `policies/<task>/<recipe>`.
 pub fn default_policies(task: TaskKind, recipe: &str) -> PathBuf {
     in_repo(&Path::new("policies").join(task.name()).join(recipe))

@@ -1,5 +1,5 @@
 //! `skillchain train`: train one stage or every learned stage of a task, in chain order.
-use super::common::{at_least_one, check_memory, load_recipe, resolve_config, StageProgress};
+use super::common::{at_least_one, check_memory, load_recipe, refuse_shipped_policies, resolve_config, StageProgress};
 use super::run_guard::check_run_dir;
 use anyhow::{bail, Context};
 use clap::Args;
@@ -91,6 +91,7 @@ pub fn run(args: &TrainArgs) -> anyhow::Result<()> {
         let sac = recipe.as_ref().map_or(&cfg.sac, |r| &r.plans[i].cfg.sac);
         check_memory(sac, args.task.obs_dim()).with_context(|| format!("stage '{}'", stages[i].name))?;
     }
+    refuse_shipped_policies(&out, args.force)?;
     check_run_dir(&out, args.task, args.seed, &cfg, &names, args.resume, args.force)?;
     init_run_dir(&out, args.task, args.seed, &cfg).with_context(|| format!("preparing {}", out.display()))?;
     match std::fs::remove_file(out.join(FAILED_FILE)) {
