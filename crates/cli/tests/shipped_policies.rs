@@ -18,7 +18,7 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.8),
     ("stack", "chain", 0.7),
-    // Seed 1 of the round nut's paper recipe, far below the paper's tables (1 x 500: chain 11.80 %); the
+    // Seed 1 of the round nut's paper recipe, far below the paper's tables (4 x 500: chain 11.95 %); the
     // smoke episodes score reach-above 1.0, align 1.0, reach-handle 0.6, grasp 1.0, assemble 1 of 6, chain
     // 1 of 10.
     ("nut-round", "reach-above", 0.9),
