@@ -245,11 +245,7 @@ impl RunConfig {
     /// The resolved configuration as TOML (written into every run directory): every chain in full, under
     /// `[chains] replace = true`.
     pub fn to_toml(&self) -> String {
-        let mut value = toml::Value::try_from(self).expect("config serialises");
-        if let Some(toml::Value::Table(chains)) = value.get_mut("chains") {
-            chains.insert(crate::config_merge::REPLACE_KEY.into(), toml::Value::Boolean(true));
-        }
-        toml::to_string_pretty(&value).expect("config serialises")
+        toml::to_string_pretty(&crate::config_merge::resolved_table(self)).expect("config serialises")
     }
 
     /// Checks every value.

@@ -137,6 +137,15 @@ fn invalid(key: impl Into<String>, reason: impl Into<String>) -> ConfigError {
     ConfigError::Invalid { key: key.into(), reason: reason.into() }
 }
 
+/// `cfg` as a table that loads back to itself: every chain in full, under `[chains] replace = true`.
+pub fn resolved_table(cfg: &RunConfig) -> Table {
+    let Value::Table(mut table) = Value::try_from(cfg).expect("config serialises") else { unreachable!("a struct serialises to a table") };
+    if let Some(Value::Table(chains)) = table.get_mut("chains") {
+        chains.insert(REPLACE_KEY.into(), Value::Boolean(true));
+    }
+    table
+}
+
 /// `cfg` with `key=value` overrides (`train|eval|render --set`). The key is a dotted path into the config
 /// (`sac.gamma`, `training.horizon`); a chain stage is addressed by its name, `chains.<task>.<stage>.<key>`
 /// (`chains.door.reach.skill.k_distance`). The value is TOML (`0.98`, `[128, 128]`, `"open"`); anything that
@@ -149,10 +158,7 @@ pub fn with_overrides(cfg: &RunConfig, sets: &[String]) -> Result<RunConfig, Con
     if sets.is_empty() {
         return Ok(cfg.clone());
     }
-    let Value::Table(mut table) = Value::try_from(cfg).expect("config serialises") else { unreachable!("a struct serialises to a table") };
-    if let Some(Value::Table(chains)) = table.get_mut("chains") {
-        chains.insert(REPLACE_KEY.into(), Value::Boolean(true));
-    }
+    let mut table = resolved_table(cfg);
     for set in sets {
         let (key, raw) = set.split_once('=').ok_or_else(|| invalid(set.as_str(), "--set takes key=value"))?;
         let value = format!("v = {raw}").parse::<Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| Value::String(raw.to_string()));

@@ -14,7 +14,6 @@ use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
 use skillchain_tasks::chains::StageConfig;
-use skillchain_tasks::diagnose::facts;
 use skillchain_tasks::protocol::protocol_of;
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::Path;
@@ -84,11 +83,11 @@ struct FailureLog {
 }
 
 impl FailureLog {
-    fn record(&mut self, stages: &[StageConfig], run: &ChainRun, ends: &[Vec<(&'static str, f64)>]) {
+    fn record(&mut self, stages: &[StageConfig], run: &ChainRun) {
         self.ends.resize(stages.len(), Vec::new());
-        for (k, o) in run.first.iter().enumerate() {
+        for ((k, o), end) in run.first.iter().enumerate().zip(&run.first_end) {
             if !o.success {
-                self.ends[k].push(ends[k].clone());
+                self.ends[k].push(end.clone());
             }
         }
     }
@@ -205,10 +204,9 @@ pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Resul
     for trial in 0..req.trials {
         for e in 0..req.episodes {
             env.reset(eval_seed(req.seed, trial, e));
-            let mut ends = vec![Vec::new(); stages.len()];
-            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |e, k, _| ends[k] = facts(&stages[k].skill, &e.quantities()))?;
+            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |_, _, _| {})?;
             tally.record(trial, stages, &run);
-            failures.record(stages, &run, &ends);
+            failures.record(stages, &run);
             unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));
             let chain_ok = n == stages.len() && run.passed(stages, n);
             chain[trial] += u64::from(chain_ok);

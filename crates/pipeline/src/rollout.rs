@@ -146,7 +146,7 @@ pub fn chain_passed(stages: &[StageConfig], outcomes: &[StageOutcome], end: usiz
 }
 
 /// One episode of a chain ([`run_chain`]).
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ChainRun {
     /// Each stage's outcome the first time it ran, in chain order: what its own rate counts.
     pub first: Vec<StageOutcome>,
@@ -154,6 +154,9 @@ pub struct ChainRun {
     pub last: Vec<StageOutcome>,
     /// The stages whose failure sent the chain back (`StageConfig::retry`), in the order it happened.
     pub retried: Vec<usize>,
+    /// Each stage's hand-over facts (`skillchain_tasks::diagnose`) at the end of its first run, read once
+    /// per stage.
+    pub first_end: Vec<Vec<(&'static str, f64)>>,
 }
 
 impl ChainRun {
@@ -177,7 +180,7 @@ pub fn run_chain(
     limits: StageLimits,
     hook: StepHook<'_>,
 ) -> Result<ChainRun, SimError> {
-    let mut run = ChainRun { first: Vec::with_capacity(end), last: Vec::with_capacity(end), retried: Vec::new() };
+    let mut run = ChainRun { first: Vec::with_capacity(end), last: Vec::with_capacity(end), retried: Vec::new(), first_end: Vec::with_capacity(end) };
     let mut retries_left: Vec<usize> = stages.iter().map(|s| s.retry.as_ref().map_or(0, |r| r.times)).collect();
     let (mut k, mut skip): (usize, &[String]) = (0, &[]);
     while k < end {
@@ -186,6 +189,7 @@ pub fn run_chain(
         let out = if skip.contains(&stage.name) { run.first[k] } else { run_stage(env, stage, policies[k].as_mut(), limits, &mut |e: &mut TaskEnv, t| hook(e, k, t))? };
         if run.first.len() == k {
             run.first.push(out);
+            run.first_end.push(skillchain_tasks::diagnose::facts(&stage.skill, &env.quantities()));
         }
         run.last.truncate(k);
         run.last.push(out);

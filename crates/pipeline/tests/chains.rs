@@ -149,7 +149,7 @@ fn the_tally_counts_stages_after_a_continued_failure_apart_from_the_papers_proto
     let stages = vec![StageConfig { continue_on_failure: true, ..loose_reach("a") }, loose_reach("b"), loose_reach("c")];
     let out = |success: bool| StageOutcome { success, steps: 1, unstable: false };
     let mut tally = Tally::new(3, 1);
-    let once = |outcomes: Vec<StageOutcome>| ChainRun { first: outcomes.clone(), last: outcomes, retried: vec![] };
+    let once = |outcomes: Vec<StageOutcome>| ChainRun { first: outcomes.clone(), last: outcomes, retried: vec![], first_end: vec![] };
     tally.record(0, &stages, &once(vec![out(false), out(true), out(false)]));
     tally.record(0, &stages, &once(vec![out(true), out(true), out(true)]));
     assert_eq!(tally.attempts, [[2], [2], [2]]);

@@ -30,8 +30,12 @@ fn in_repo(rel: &Path) -> PathBuf {
     if rel.exists() {
         return rel.to_path_buf();
     }
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("crates/cli lies two levels down");
-    repo.join(rel)
+    repo_root().join(rel)
+}
+
+/// The repository this binary was built from.
+fn repo_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("crates/cli lies two levels down")
 }
 
 /// Refuses a `train --out` inside the repository's shipped `policies/` (or `./policies/`) unless `force`:
@@ -40,10 +44,9 @@ pub fn refuse_shipped_policies(out: &Path, force: bool) -> anyhow::Result<()> {
     if force {
         return Ok(());
     }
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("crates/cli lies two levels down");
     let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let out = absolute(out);
-    for shipped in [repo.join("policies"), absolute(Path::new("policies"))] {
+    for shipped in [repo_root().join("policies"), absolute(Path::new("policies"))] {
         if out.starts_with(&shipped) {
             bail!("{} is inside the shipped policies ({}): train into runs/ and copy the finished run there, or pass --force", out.display(), shipped.display());
         }

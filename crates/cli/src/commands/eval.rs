@@ -1,7 +1,7 @@
 //! `skillchain eval`: the paper's evaluation protocol plus the full chain.
+use super::common::{at_least_one, policy_source, PolicySource, StageProgress};
 use super::tasks::origin_name;
 use skillchain_pipeline::config_merge::chain_origins;
-use super::common::{at_least_one, policy_source, PolicySource, StageProgress};
 use anyhow::Context;
 use clap::Args;
 use skillchain_pipeline::config_merge::with_overrides;
