@@ -15,5 +15,7 @@ pub mod stage_env;
 pub mod start_states;
 pub mod store;
 pub mod train;
+pub mod user_env;
+pub mod whole_task;
 
 pub use config::RunConfig;

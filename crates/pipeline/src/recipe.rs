@@ -64,6 +64,42 @@ pub enum RecipeError {
     Config { origin: String, #[source] source: ConfigError },
     #[error("recipe '{origin}' declares protocol = \"paper\", but {source}")]
     Protocol { origin: String, #[source] source: ProtocolViolation },
+    #[error("no recipe '{name}' for {task} (looked for {looked}; shipped: {shipped})")]
+    NotFound { name: String, task: TaskKind, looked: String, shipped: String },
+    #[error("recipe {path} is for {found}, not {task}")]
+    WrongTask { path: String, found: TaskKind, task: TaskKind },
+}
+
+/// The recipe a user names: a path to a TOML file (it contains a `/` or ends in `.toml`), else the shipped
+/// `recipes/<task>/<name>.toml` under the first of `roots` that has it; it must be a recipe for `task`.
+///
+/// # Errors
+/// [`RecipeError::NotFound`] listing the shipped recipes, [`RecipeError::WrongTask`], or the file's own.
+pub fn find(task: TaskKind, name: &str, roots: &[&Path]) -> Result<Recipe, RecipeError> {
+    let shipped_dir = |root: &Path| root.join("recipes").join(task.name());
+    let path = if name.contains('/') || name.ends_with(".toml") {
+        std::path::PathBuf::from(name)
+    } else {
+        let file = format!("{name}.toml");
+        roots.iter().map(|r| shipped_dir(r).join(&file)).find(|p| p.exists()).unwrap_or_else(|| shipped_dir(roots.last().copied().unwrap_or(Path::new("."))).join(&file))
+    };
+    if !path.exists() {
+        let mut names: Vec<String> = roots.iter().flat_map(|r| std::fs::read_dir(shipped_dir(r)).into_iter().flatten().flatten()).filter_map(|e| e.path().file_stem().map(|s| s.to_string_lossy().into_owned())).collect();
+        names.sort();
+        names.dedup();
+        let shipped = if names.is_empty() { "none".into() } else { names.join(", ") };
+        return Err(RecipeError::NotFound { name: name.into(), task, looked: path.display().to_string(), shipped });
+    }
+    let recipe = Recipe::load(&path)?;
+    if recipe.task != task {
+        return Err(RecipeError::WrongTask { path: path.display().to_string(), found: recipe.task, task });
+    }
+    Ok(recipe)
+}
+
+/// The policies shipped for a task's recipe under `root`: `policies/<task>/<recipe>`.
+pub fn shipped_policies(root: &Path, task: TaskKind, recipe: &str) -> std::path::PathBuf {
+    root.join("policies").join(task.name()).join(recipe)
 }
 
 const TOP_KEYS: [&str; 8] = ["name", "task", "protocol", "description", "stages", "env", "sac", "training"];

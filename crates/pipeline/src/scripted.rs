@@ -243,12 +243,17 @@ pub fn run_put(env: &mut TaskEnv, s: &PutSkill, hook: &mut dyn FnMut(&mut TaskEn
             return unstable(steps);
         }
     }
+    Ok(StageOutcome { success: object_placed(env, s), steps: total, unstable: false })
+}
+
+/// The put's check on the current state: the block released and resting on the base (stack), or the nut
+/// released and seated around its peg (nuts), within the put's tolerances.
+pub fn object_placed(env: &TaskEnv, s: &PutSkill) -> bool {
     let (table_z, halves) = match env.objects() {
         ObjectHandles::Stack(h) => (env.config().stack.table_z, (h.half_a, h.half_b)),
         _ => (env.config().nut.table_z, (0.0, 0.0)),
     };
-    let success = put_success(s, &env.quantities(), table_z, halves);
-    Ok(StageOutcome { success, steps: total, unstable: false })
+    put_success(s, &env.quantities(), table_z, halves)
 }
 
 /// Scripted finger orientation: the hand turns about the vertical through the grip site, gripper open, by

@@ -73,6 +73,16 @@ impl StageEnv {
         self.pool = pool;
     }
 
+    /// Facts of the episode so far.
+    pub fn current(&self) -> EpisodeFacts {
+        self.current
+    }
+
+    /// Start states in the pool (0: fresh resets).
+    pub fn pool_len(&self) -> usize {
+        self.pool.states.len()
+    }
+
     /// The wrapped task environment.
     pub fn task_env(&self) -> &TaskEnv {
         &self.env

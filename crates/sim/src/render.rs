@@ -33,9 +33,10 @@ pub enum RenderError {
 /// An OSMesa context plus MuJoCo's scene and render context, rendering one fixed camera.
 pub struct OffscreenRenderer {
     _lib: libloading::Library,
+    make_current: MakeCurrent,
     destroy: DestroyContext,
     gl_context: *mut c_void,
-    _gl_buffer: Vec<u8>,
+    gl_buffer: Vec<u8>,
     scene: Box<mjvScene>,
     context: Box<mjrContext>,
     camera: mjvCamera,
@@ -103,7 +104,7 @@ impl OffscreenRenderer {
             (scene, context, camera, option)
         };
         let rgb = vec![0u8; (width * height * 3) as usize];
-        Ok(Self { _lib: lib, destroy, gl_context, _gl_buffer: gl_buffer, scene, context, camera, option, width, height, rgb })
+        Ok(Self { _lib: lib, make_current, destroy, gl_context, gl_buffer, scene, context, camera, option, width, height, rgb })
     }
 
     /// Frame size in pixels.
@@ -112,12 +113,15 @@ impl OffscreenRenderer {
     }
 
     /// Renders the current state with `caption` in the top-left corner; returns RGB rows, top row first.
+    /// Binds this renderer's context first, so that several renderers can take turns on one thread.
     pub fn render<M: ModelType>(&mut self, data: &mut MjData<M>, caption: &str) -> &[u8] {
         let viewport = mjrRect { left: 0, bottom: 0, width: self.width, height: self.height };
         let text = CString::new(caption.replace('\0', " ")).expect("no interior NUL");
         let model: *const mjModel = data.model().ffi();
-        // SAFETY: model/data are live; our GL context is current on this thread (set in `new`).
+        // SAFETY: model/data are live; the context and its buffer are owned by self, and binding them makes
+        // the context current on this thread for the calls that follow.
         unsafe {
+            (self.make_current)(self.gl_context, self.gl_buffer.as_mut_ptr().cast(), GL_UNSIGNED_BYTE, self.width, self.height);
             mjv_updateScene(model, data.ffi_mut(), &self.option, std::ptr::null(), &mut self.camera, mjtCatBit::mjCAT_ALL as i32, self.scene.as_mut());
             mjr_render(viewport, self.scene.as_mut(), self.context.as_ref());
             mjr_overlay(mjtFont::mjFONT_NORMAL as i32, mjtGridPos::mjGRID_TOPLEFT as i32, viewport, text.as_ptr(), std::ptr::null(), self.context.as_ref());

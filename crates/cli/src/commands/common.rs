@@ -56,21 +56,13 @@ pub fn refuse_shipped_policies(out: &Path, force: bool) -> anyhow::Result<()> {
 
 /// The policies shipped for a task's recipe: `policies/<task>/<recipe>`.
 pub fn default_policies(task: TaskKind, recipe: &str) -> PathBuf {
-    in_repo(&Path::new("policies").join(task.name()).join(recipe))
+    in_repo(&skillchain_pipeline::recipe::shipped_policies(Path::new(""), task, recipe))
 }
 
-/// The recipe named by `--recipe`: a path to a TOML file (it contains a `/` or ends in `.toml`), else the
-/// shipped `recipes/<task>/<name>.toml`; it must be a recipe for `task`.
+/// The recipe named by `--recipe`: a path to a TOML file, else the shipped `recipes/<task>/<name>.toml`
+/// (under the current directory, else the repository); it must be a recipe for `task`.
 pub fn load_recipe(task: TaskKind, arg: &str) -> anyhow::Result<Recipe> {
-    let path = if arg.contains('/') || arg.ends_with(".toml") { PathBuf::from(arg) } else { in_repo(&Path::new("recipes").join(task.name()).join(format!("{arg}.toml"))) };
-    if !path.exists() {
-        let shipped = in_repo(&Path::new("recipes").join(task.name()));
-        let names: Vec<String> = std::fs::read_dir(&shipped).into_iter().flatten().flatten().filter_map(|e| e.path().file_stem().map(|s| s.to_string_lossy().into_owned())).collect();
-        anyhow::bail!("no recipe '{arg}' for {task} (looked for {}; shipped: {})", path.display(), if names.is_empty() { "none".into() } else { names.join(", ") });
-    }
-    let recipe = Recipe::load(&path)?;
-    anyhow::ensure!(recipe.task == task, "recipe {} is for {}, not {task}", path.display(), recipe.task);
-    Ok(recipe)
+    Ok(skillchain_pipeline::recipe::find(task, arg, &[Path::new("."), repo_root()])?)
 }
 
 /// What `eval` and `render` run: the policies directory, the configuration and the recipe's name.
