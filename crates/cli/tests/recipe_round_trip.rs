@@ -113,3 +113,32 @@ fn a_stage_ends_once_its_selection_scores_every_held_out_episode_when_asked() {
     assert_eq!(reach["episodes"], 2, "stopped at the first perfect selection, not the budget of 4: {reach}");
     assert_eq!(reach["selected"]["success_rate"], 1.0);
 }
+
+#[test]
+fn the_end_to_end_recipe_trains_one_policy_and_evaluates_in_the_same_shape() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("e2e");
+    let out_s = out.to_str().unwrap();
+    let (ok, _, stderr) = run(&["train", "door", "--recipe", "end-to-end", "--max-steps", "600", "--seed", "2", "--out", out_s,
+        "--set", "sac.hidden=[16, 16]", "--set", "sac.learning_starts=100", "--set", "training.select_episodes=2"]);
+    assert!(ok, "{stderr}");
+    let stage = out.join("whole-task");
+    for file in ["train.csv", "policy.safetensors", "summary.json", "selection.json"] {
+        assert!(stage.join(file).exists(), "{file} missing");
+    }
+    let csv = std::fs::read_to_string(stage.join("train.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2, "600 steps are two 500-step episodes (the budget ends at an episode end)");
+    let (ok, stdout, stderr) = run(&["eval", "door", "--policies", out_s, "--trials", "1", "--episodes", "2", "--json"]);
+    assert!(ok, "{stderr}");
+    let e2e: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!((e2e["recipe"].as_str(), e2e["protocol"].as_str()), (Some("end-to-end"), Some("end-to-end")));
+    assert_eq!(e2e["stages"].as_array().unwrap().len(), 1);
+    assert_eq!(e2e["stages"][0]["learned"], true);
+    let (ok, stdout, stderr) = run(&["eval", "door", "--recipe", "paper", "--trials", "1", "--episodes", "1", "--json"]);
+    assert!(ok, "{stderr}");
+    let paper: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    // `failures` appears only for a stage that failed somewhere.
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().filter(|k| *k != "failures").cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&e2e), keys(&paper), "the same report shape as the paper recipe's");
+    assert_eq!(keys(&e2e["stages"][0]), keys(&paper["stages"][0]));
+}

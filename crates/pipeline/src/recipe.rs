@@ -20,7 +20,7 @@
 //! ```
 use crate::config::{ConfigError, RunConfig};
 use skillchain_tasks::chains::StageConfig;
-use skillchain_tasks::protocol::{check_paper_protocol, Protocol, ProtocolViolation};
+use skillchain_tasks::protocol::{check_end_to_end, check_paper_protocol, Protocol, ProtocolViolation};
 use skillchain_tasks::TaskKind;
 use std::path::Path;
 use toml::{Table, Value};
@@ -62,8 +62,8 @@ pub enum RecipeError {
     Invalid { origin: String, message: String },
     #[error("recipe '{origin}': {source}")]
     Config { origin: String, #[source] source: ConfigError },
-    #[error("recipe '{origin}' declares protocol = \"paper\", but {source}")]
-    Protocol { origin: String, #[source] source: ProtocolViolation },
+    #[error("recipe '{origin}' declares protocol = \"{protocol}\", but {source}")]
+    Protocol { origin: String, #[source] source: ProtocolViolation, protocol: &'static str },
     #[error("no recipe '{name}' for {task} (looked for {looked}; shipped: {shipped})")]
     NotFound { name: String, task: TaskKind, looked: String, shipped: String },
     #[error("recipe {path} is for {found}, not {task}")]
@@ -130,7 +130,8 @@ impl Recipe {
         let protocol = match take_string(&mut top, "protocol").map_err(bad)?.as_str() {
             "paper" => Protocol::Paper,
             "assisted" => Protocol::Assisted,
-            other => return Err(bad(format!("protocol: '{other}' is neither \"paper\" nor \"assisted\""))),
+            "end-to-end" => Protocol::EndToEnd,
+            other => return Err(bad(format!("protocol: '{other}' is none of \"paper\", \"assisted\", \"end-to-end\""))),
         };
         let description = match top.remove("description") {
             None => String::new(),
@@ -166,8 +167,10 @@ impl Recipe {
         for plan in &plans {
             plan.cfg.validate().map_err(config)?;
         }
-        if protocol == Protocol::Paper {
-            check_paper_protocol(task, base.chains.of(task)).map_err(|source| RecipeError::Protocol { origin: origin.into(), source })?;
+        match protocol {
+            Protocol::Paper => check_paper_protocol(task, base.chains.of(task)).map_err(|source| RecipeError::Protocol { origin: origin.into(), source, protocol: "paper" })?,
+            Protocol::EndToEnd => check_end_to_end(task, base.chains.of(task)).map_err(|source| RecipeError::Protocol { origin: origin.into(), source, protocol: "end-to-end" })?,
+            Protocol::Assisted => {}
         }
         Ok(Self { name, task, protocol, description, base, plans, text: text.to_string() })
     }

@@ -76,6 +76,10 @@ pub struct StageSummary {
     /// The trained actor this stage started from (`train --warm-start`; absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warm_start: Option<WarmStart>,
+    /// Seconds spent writing checkpoints (CSV, checkpoint with its replay segments, policy) since this
+    /// process started or resumed the stage (absent in older summaries).
+    #[serde(default)]
+    pub checkpoint_s: f64,
 }
 
 /// Training failures.
@@ -202,6 +206,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     let max_steps = req.max_env_steps.unwrap_or(u64::MAX);
     let over_step_budget = |t: &Trainer| t.env_steps() >= max_steps && t.at_episode_boundary();
     let mut saved_at_steps = trainer.env_steps();
+    let mut checkpoint_s = 0.0;
     let selected_perfect = |sel: &Option<Selection>| t.select_stop_when_perfect && sel.as_ref().and_then(|s| s.best).is_some_and(|b| b.success_rate >= 1.0);
     while (trainer.episodes() as usize) < req.episodes && !over_step_budget(&trainer) && steps_to_bar.is_none() && !selected_perfect(&selection) {
         let Some(summary) = trainer.step(&mut senv)? else { continue };
@@ -219,11 +224,15 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
             sel.consider(&trainer, &dir)?;
         }
         if checkpoint_due(t, episodes, trainer.env_steps() - saved_at_steps) {
-            save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+            let clock = Instant::now();
+            save_progress(&mut trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+            checkpoint_s += clock.elapsed().as_secs_f64();
             saved_at_steps = trainer.env_steps();
         }
     }
-    save_progress(&trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+    let last_save = Instant::now();
+    save_progress(&mut trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+    checkpoint_s += last_save.elapsed().as_secs_f64();
     if let Some(sel) = &mut selection {
         // The last actor, unless the loop has just evaluated it (a tie would not replace the best anyway).
         if !(trainer.episodes() as usize).is_multiple_of(t.select_every_episodes) {
@@ -246,6 +255,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         unstable_episodes: senv.unstable_episodes,
         selected: selection.and_then(|s| s.best),
         warm_start: std::fs::read(dir.join(WARM_START_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok()),
+        checkpoint_s,
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)
@@ -291,7 +301,7 @@ fn completed_without_checkpoint(resume: bool, dir: &Path, ckpt: &Path) -> Option
 /// Writes the CSV, then the checkpoint, then the policy, each atomically. A kill between any two leaves a CSV
 /// with at least the checkpoint's episodes; resume truncates it to them, so the rows and the policy come out
 /// as in an uninterrupted run.
-fn save_progress(trainer: &Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
+fn save_progress(trainer: &mut Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
     write_csv(csv, rows)?;
     fault_point("csv");
     trainer.save_checkpoint(ckpt, true)?;

@@ -107,3 +107,25 @@ fn the_shipped_recipes_load_and_the_paper_ones_are_the_paper_protocol() {
         }
     }
 }
+
+#[test]
+fn the_end_to_end_recipes_are_one_staged_stage_and_other_chains_declared_end_to_end_are_refused() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../recipes");
+    for task in TaskKind::ALL {
+        let r = Recipe::load(&root.join(task.name()).join("end-to-end.toml")).unwrap();
+        assert_eq!((r.task, r.protocol, r.stages().len()), (task, Protocol::EndToEnd, 1), "{task}");
+        assert!(r.stages()[0].skill.is_learned() && r.plans[0].max_env_steps.is_some(), "{task}: one learned stage with its budget");
+        assert_eq!(skillchain_tasks::protocol::protocol_of(task, r.stages()), Protocol::EndToEnd);
+        let paper = std::fs::read_to_string(root.join(task.name()).join("assisted.toml")).unwrap().replace("protocol = \"assisted\"", "protocol = \"end-to-end\"");
+        assert!(matches!(Recipe::from_toml(&paper, "x"), Err(RecipeError::Protocol { .. })), "{task}: a chain declared end-to-end");
+    }
+    let door = std::fs::read_to_string(root.join("door/end-to-end.toml")).unwrap();
+    let cases = [
+        (door.replace("task = \"door\" }", "task = \"stack\" }"), "does not apply to the door scene"),
+        (door.replace("gripper = \"policy\"", "gripper = \"open\""), "end-to-end\", but stage 'whole-task' breaks it: the end-to-end policy drives the gripper"),
+    ];
+    for (text, needle) in cases {
+        let err = Recipe::from_toml(&text, "x").expect_err(needle).to_string();
+        assert!(err.contains(needle), "'{needle}' not in: {err}");
+    }
+}

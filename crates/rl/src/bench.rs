@@ -101,3 +101,64 @@ pub fn bench_sac_config(cfg: &SacConfig, obs: usize, act: usize, updates: usize,
     let update_gflops = gflop / per_update;
     Ok(SacBench { updates_per_s: 1.0 / per_update, updates_per_s_overall: 1.0 / overall, gemm_gflops: gemm, update_gflops, roofline_fraction: update_gflops / gemm, gflop_per_update: gflop })
 }
+
+/// Result of [`bench_checkpoint`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CheckpointBench {
+    /// Transitions in the buffer at the timed checkpoints.
+    pub transitions: usize,
+    /// Transitions pushed between the two checkpoints of the incremental case.
+    pub interval: usize,
+    /// Seconds of a checkpoint that writes the whole buffer: the first one into a directory, and every
+    /// one before the buffer went into segments.
+    pub full_s: f64,
+    /// Seconds of a checkpoint `interval` transitions after the previous one into the same directory.
+    pub incremental_s: f64,
+    /// Bytes the full checkpoint wrote.
+    pub full_bytes: u64,
+    /// Bytes the incremental checkpoint wrote.
+    pub incremental_bytes: u64,
+}
+
+fn dir_bytes(dir: &std::path::Path) -> u64 {
+    let Ok(entries) = std::fs::read_dir(dir) else { return 0 };
+    entries.flatten().map(|e| if e.path().is_dir() { dir_bytes(&e.path()) } else { e.metadata().map_or(0, |m| m.len()) }).sum()
+}
+
+/// Times checkpoints of a trainer of configuration `cfg` whose buffer holds `transitions` random
+/// transitions: a full one into a fresh directory, and an incremental one `interval` transitions after a
+/// previous checkpoint; both under `scratch`, removed afterwards.
+///
+/// # Errors
+/// An invalid configuration or file-system failures.
+pub fn bench_checkpoint(cfg: &SacConfig, obs: usize, act: usize, transitions: usize, interval: usize, scratch: &std::path::Path) -> Result<CheckpointBench, Box<dyn std::error::Error + Send + Sync>> {
+    let cfg = SacConfig { buffer_size: cfg.buffer_size.max(transitions), ..cfg.clone() };
+    let mut t = crate::Trainer::new(obs, act, &cfg, 0)?;
+    let mut rng = stream(0, Stream::Sample);
+    let mut push = |t: &mut crate::Trainer, n: usize| {
+        let (mut o, mut a, mut o2) = (vec![0.0f32; obs], vec![0.0f32; act], vec![0.0f32; obs]);
+        for _ in 0..n {
+            o.iter_mut().chain(o2.iter_mut()).chain(a.iter_mut()).for_each(|x| *x = rng.gen_range(-1.0..1.0));
+            t.buffer.push(&o, &a, rng.gen_range(-1.0..0.0), &o2, false);
+        }
+    };
+    let (incremental, full) = (scratch.join("incremental"), scratch.join("full"));
+    push(&mut t, transitions.saturating_sub(interval));
+    t.save_checkpoint(&incremental, true)?;
+    let before = dir_bytes(&incremental);
+    push(&mut t, interval.min(transitions));
+    let clock = Instant::now();
+    t.save_checkpoint(&incremental, true)?;
+    let incremental_s = clock.elapsed().as_secs_f64();
+    let incremental_bytes = dir_bytes(&incremental).saturating_sub(before);
+    let mut fresh = t.clone();
+    fresh.saved_segments = None;
+    let clock = Instant::now();
+    fresh.save_checkpoint(&full, true)?;
+    let full_s = clock.elapsed().as_secs_f64();
+    let full_bytes = dir_bytes(&full);
+    for d in [&incremental, &full] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+    Ok(CheckpointBench { transitions, interval, full_s, incremental_s, full_bytes, incremental_bytes })
+}

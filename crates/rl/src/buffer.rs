@@ -49,6 +49,8 @@ pub struct ReplayBuffer {
     pub(crate) len: usize,
     /// Index the next push writes to.
     pub(crate) next: usize,
+    /// Transitions pushed since creation (the push index of the next one); slot `g % capacity` holds push `g`.
+    pub(crate) pushed: u64,
     pub(crate) obs: Vec<f32>,
     pub(crate) action: Vec<f32>,
     pub(crate) reward: Vec<f32>,
@@ -69,6 +71,7 @@ impl ReplayBuffer {
             capacity,
             len: 0,
             next: 0,
+            pushed: 0,
             obs: vec![0.0; capacity * obs_dim],
             action: vec![0.0; capacity * act_dim],
             reward: vec![0.0; capacity],
@@ -94,6 +97,7 @@ impl ReplayBuffer {
         self.terminated[i] = if terminated { 1.0 } else { 0.0 };
         self.next = (i + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
+        self.pushed += 1;
     }
 
     /// Fills `batch` with `batch.size` transitions drawn uniformly with replacement.

@@ -29,13 +29,13 @@ pub use config::{EntropyCoef, SacConfig};
 pub use env::{Env, StepResult};
 pub use error::{CheckpointError, ConfigError, SacError, TrainError};
 pub use sac::{Sac, UpdateStats};
-pub use bench::{bench_sac, bench_sac_config, SacBench};
+pub use bench::{bench_checkpoint, bench_sac, bench_sac_config, CheckpointBench, SacBench};
 #[cfg(test)]
 pub(crate) mod testutil;
 pub mod toy;
 pub mod trainer;
 pub use trainer::{evaluate, Counters, EpisodeSummary, Trainer};
 pub mod checkpoint;
-pub use checkpoint::{CheckpointMeta, CHECKPOINT_FILE, CHECKPOINT_FORMAT_VERSION, CHECKPOINT_META_FILE};
+pub use checkpoint::{CheckpointMeta, Segment, CHECKPOINT_FILE, CHECKPOINT_FORMAT_VERSION, CHECKPOINT_META_FILE, SEGMENT_DIR};
 pub mod policy;
 pub use policy::{Policy, PolicyMeta, POLICY_FORMAT_VERSION};

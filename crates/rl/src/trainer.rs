@@ -61,6 +61,8 @@ pub struct Trainer {
     /// `None` between episodes (the next step resets the env).
     pub(crate) episode: Option<EpisodeState>,
     action: Vec<f32>,
+    /// The checkpoint directory last written or loaded and the replay segments it holds.
+    pub(crate) saved_segments: Option<(std::path::PathBuf, Vec<crate::checkpoint::Segment>)>,
 }
 
 /// The in-progress episode.
@@ -88,6 +90,7 @@ impl Trainer {
             last_update: None,
             episode: None,
             action: vec![0.0; act_dim],
+            saved_segments: None,
         })
     }
 

@@ -8,7 +8,7 @@ use std::path::Path;
 use safetensors::tensor::TensorView;
 use safetensors::SafeTensors;
 use skillchain_rl::toy::PointMass;
-use skillchain_rl::{CheckpointError, Policy, SacConfig, Trainer, CHECKPOINT_FILE};
+use skillchain_rl::{CheckpointError, Policy, SacConfig, Trainer, CHECKPOINT_FILE, SEGMENT_DIR};
 
 const HORIZON: usize = 50;
 const MAX_STEP: f32 = 0.1;
@@ -44,7 +44,7 @@ fn resume_continues_exactly_like_uninterrupted_training() {
     a.save_checkpoint(dir.path(), true).expect("save");
     let mut names: Vec<String> = std::fs::read_dir(dir.path()).expect("list").map(|e| e.expect("entry").file_name().to_string_lossy().into_owned()).collect();
     names.sort();
-    assert_eq!(names, ["checkpoint.json", "checkpoint.safetensors"], "no temporary files may remain");
+    assert_eq!(names, ["checkpoint.json", "checkpoint.safetensors", "replay"], "no temporary files may remain");
     let mut b = Trainer::resume(dir.path(), &env()).expect("load");
     assert_eq!(weights(&a), weights(&b));
     assert_eq!(a.rng_states(), b.rng_states());
@@ -54,6 +54,64 @@ fn resume_continues_exactly_like_uninterrupted_training() {
     assert_eq!(sa, sb, "episode summaries after resume");
     assert_eq!(weights(&a), weights(&b));
     assert_eq!(a.rng_states(), b.rng_states());
+}
+
+/// The replay segment files of a checkpoint directory, sorted.
+fn segment_files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir.join(SEGMENT_DIR)).expect("list").map(|e| e.expect("entry").file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_later_checkpoint_appends_only_the_new_transitions_and_resumes_exactly() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut e = env();
+    let mut a = Trainer::new(4, 2, &config(), 8).expect("valid");
+    a.run_episodes(&mut e, 6).expect("toy env");
+    a.save_checkpoint(dir.path(), true).expect("save");
+    let first_steps = a.env_steps();
+    let first = segment_files(dir.path());
+    a.run_episodes(&mut e, 3).expect("toy env");
+    a.save_checkpoint(dir.path(), true).expect("save");
+    let both = segment_files(dir.path());
+    assert_eq!(both.len(), 2);
+    assert_eq!(both[0], first[0], "the first segment is kept as it was");
+    assert_eq!(both[1], format!("replay-{first_steps:012}-{:012}.safetensors", a.env_steps()), "the second holds only the new pushes");
+    let ckpt_bytes = std::fs::read(dir.path().join(CHECKPOINT_FILE)).expect("read");
+    let names: Vec<String> = SafeTensors::deserialize(&ckpt_bytes).expect("valid").names().into_iter().cloned().collect();
+    assert!(!names.iter().any(|n| n.starts_with("buffer")), "the checkpoint file no longer carries the buffer: {names:?}");
+    let mut b = Trainer::resume(dir.path(), &env()).expect("load");
+    assert_eq!(a.run_episodes(&mut e, 3).expect("toy env"), b.run_episodes(&mut env(), 3).expect("toy env"));
+    assert_eq!(weights(&a), weights(&b));
+    b.save_checkpoint(dir.path(), true).expect("save after resume");
+    assert_eq!(segment_files(dir.path()).len(), 3, "a resumed trainer appends to the segments it loaded");
+}
+
+#[test]
+fn a_format_2_checkpoint_with_the_buffer_inside_still_resumes_exactly() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut e = env();
+    let mut a = Trainer::new(4, 2, &config(), 12).expect("valid");
+    a.run_episodes(&mut e, 6).expect("toy env");
+    a.save_checkpoint(dir.path(), true).expect("save");
+    // Rebuild the file as format 2 wrote it: the segment's tensors inside as `buffer.*`, no segment list.
+    let path = dir.path().join(CHECKPOINT_FILE);
+    let bytes = std::fs::read(&path).expect("read");
+    let seg_path = dir.path().join(SEGMENT_DIR).join(&segment_files(dir.path())[0]);
+    let seg_bytes = std::fs::read(&seg_path).expect("read segment");
+    let seg = SafeTensors::deserialize(&seg_bytes).expect("segment");
+    let extra: Vec<(String, Vec<usize>, Vec<u8>)> = seg.tensors().into_iter().map(|(n, v)| (format!("buffer.{n}"), v.shape().to_vec(), v.data().to_vec())).collect();
+    rewrite_adding(&path, &bytes, extra, |meta| {
+        meta["format_version"] = 2.into();
+        let buffer = meta["buffer"].as_object_mut().expect("buffer meta");
+        buffer.remove("segments");
+        buffer.remove("pushed");
+    });
+    std::fs::remove_dir_all(dir.path().join(SEGMENT_DIR)).expect("rm");
+    let mut b = Trainer::resume(dir.path(), &env()).expect("a format-2 checkpoint loads");
+    assert_eq!(a.run_episodes(&mut e, 3).expect("toy env"), b.run_episodes(&mut env(), 3).expect("toy env"));
+    assert_eq!(weights(&a), weights(&b));
 }
 
 #[test]
@@ -89,9 +147,22 @@ fn saved() -> (tempfile::TempDir, Vec<u8>) {
 /// edited tensors (a consistent file with wrong contents, as a buggy writer would make).
 fn rewrite(path: &Path, bytes: &[u8], edit: impl Fn(&str, &[usize], &[u8]) -> Option<(Vec<usize>, Vec<u8>)>) {
     let st = SafeTensors::deserialize(bytes).expect("valid file");
-    let (_, meta) = SafeTensors::read_metadata(bytes).expect("valid header");
-    let mut owned: Vec<(String, Vec<usize>, Vec<u8>)> =
+    let owned: Vec<(String, Vec<usize>, Vec<u8>)> =
         st.tensors().into_iter().filter_map(|(n, v)| edit(&n, v.shape(), v.data()).map(|(s, d)| (n, s, d))).collect();
+    write_hashed(path, bytes, owned, |_| {});
+}
+
+/// Rewrites a safetensors file with `extra` tensors added and its metadata JSON edited by `edit_meta`.
+fn rewrite_adding(path: &Path, bytes: &[u8], extra: Vec<(String, Vec<usize>, Vec<u8>)>, edit_meta: impl Fn(&mut serde_json::Value)) {
+    let st = SafeTensors::deserialize(bytes).expect("valid file");
+    let mut owned: Vec<(String, Vec<usize>, Vec<u8>)> = st.tensors().into_iter().map(|(n, v)| (n, v.shape().to_vec(), v.data().to_vec())).collect();
+    owned.extend(extra);
+    write_hashed(path, bytes, owned, edit_meta);
+}
+
+/// Writes `owned` tensors to `path` with the metadata of the file `bytes`, edited, and a matching hash.
+fn write_hashed(path: &Path, bytes: &[u8], mut owned: Vec<(String, Vec<usize>, Vec<u8>)>, edit_meta: impl Fn(&mut serde_json::Value)) {
+    let (_, meta) = SafeTensors::read_metadata(bytes).expect("valid header");
     owned.sort_by(|a, b| a.0.cmp(&b.0));
     let views: Vec<(String, TensorView<'_>)> = owned.iter().map(|(n, s, d)| (n.clone(), TensorView::new(v_dtype(n), s.clone(), d).expect("view"))).collect();
     let mut meta: HashMap<String, String> = meta.metadata().clone().expect("metadata");
@@ -104,6 +175,7 @@ fn rewrite(path: &Path, bytes: &[u8], edit: impl Fn(&str, &[usize], &[u8]) -> Op
     let hash: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
     for v in meta.values_mut() {
         let mut inner: serde_json::Value = serde_json::from_str(v).expect("metadata JSON");
+        edit_meta(&mut inner);
         inner["content_sha256"] = serde_json::Value::String(hash.clone());
         *v = inner.to_string();
     }

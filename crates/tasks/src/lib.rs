@@ -5,6 +5,7 @@ pub mod bench;
 pub mod chains;
 pub mod config;
 pub mod diagnose;
+pub mod end_to_end;
 pub mod env;
 pub mod objects;
 pub mod protocol;

@@ -16,6 +16,9 @@ pub enum Protocol {
     Paper,
     /// Our extension: scripted corrections that move the hand toward ground-truth poses, retries.
     Assisted,
+    /// The baseline the paper argues against: one learned stage for the whole task (robosuite's staged
+    /// reward), from fresh resets.
+    EndToEnd,
 }
 
 impl Protocol {
@@ -23,13 +26,14 @@ impl Protocol {
         match self {
             Protocol::Paper => "paper",
             Protocol::Assisted => "assisted",
+            Protocol::EndToEnd => "end-to-end",
         }
     }
 }
 
-/// Why a chain is not the paper's protocol: the first offending stage and the rule it breaks.
+/// Why a chain breaks a protocol: the first offending stage and the rule it breaks.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("stage '{stage}' breaks the paper protocol: {reason}")]
+#[error("stage '{stage}' breaks it: {reason}")]
 pub struct ProtocolViolation {
     pub stage: String,
     pub reason: String,
@@ -67,9 +71,45 @@ pub fn check_paper_protocol(task: TaskKind, stages: &[StageConfig]) -> Result<()
     Ok(())
 }
 
+/// Checks that `stages` are the end-to-end baseline: one learned stage with the staged reward of `task`'s
+/// kind, driving the gripper itself, with no retry.
+///
+/// # Errors
+/// The offending stage and what it breaks.
+pub fn check_end_to_end(task: TaskKind, stages: &[StageConfig]) -> Result<(), ProtocolViolation> {
+    use crate::chains::GripperMode;
+    use crate::end_to_end::StagedReward;
+    let [s] = stages else {
+        let name = stages.get(1).or(stages.first()).map_or("(none)", |s| s.name.as_str());
+        return Err(violation(name, format!("the end-to-end baseline is one stage, this chain has {}", stages.len())));
+    };
+    let fits = match &s.skill {
+        Skill::Staged(StagedReward::Door(_)) => task == TaskKind::Door,
+        Skill::Staged(StagedReward::Stack(_)) => task == TaskKind::Stack,
+        Skill::Staged(StagedReward::Nut(_)) => task.is_nut(),
+        _ => return Err(violation(&s.name, "the end-to-end stage must have `kind = \"staged\"`")),
+    };
+    if !fits {
+        return Err(violation(&s.name, format!("its staged reward is not {task}'s")));
+    }
+    if s.gripper != GripperMode::Policy {
+        return Err(violation(&s.name, "the end-to-end policy drives the gripper itself (`gripper = \"policy\"`)"));
+    }
+    if s.retry.is_some() || s.continue_on_failure {
+        return Err(violation(&s.name, "retries or goes on after a failure"));
+    }
+    Ok(())
+}
+
 /// The protocol `stages` satisfy.
 pub fn protocol_of(task: TaskKind, stages: &[StageConfig]) -> Protocol {
-    if check_paper_protocol(task, stages).is_ok() { Protocol::Paper } else { Protocol::Assisted }
+    if check_paper_protocol(task, stages).is_ok() {
+        Protocol::Paper
+    } else if check_end_to_end(task, stages).is_ok() {
+        Protocol::EndToEnd
+    } else {
+        Protocol::Assisted
+    }
 }
 
 fn names(stages: &[StageConfig]) -> String {

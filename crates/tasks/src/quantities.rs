@@ -58,11 +58,21 @@ pub enum Objects {
     },
 }
 
+/// Static facts of the scene that rewards measure heights against.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SceneFacts {
+    /// Top of the table the loose objects rest on, m (0 for the door, which has none).
+    pub table_z: f64,
+    /// Half heights of the loose objects, m: stack (cube A, cube B), nut (the nut, 0).
+    pub half_heights: [f64; 2],
+}
+
 /// Everything a reward or success check may need at one instant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quantities {
     pub ee: EndEffector,
     pub objects: Objects,
+    pub scene: SceneFacts,
     /// Both finger pads touch the task's graspable object (lever, cube A or nut).
     pub grasping: bool,
     /// Sum over the 8 action channels of |F_i| (7 joint torques, gripper force), N.m / N (Eq. 9).
@@ -98,6 +108,11 @@ fn force_abs_sum(sim: &Simulation) -> f64 {
 /// Reads all quantities of the current state.
 pub fn read(sim: &Simulation, objects: &ObjectHandles) -> Quantities {
     let d = sim.data();
+    let scene = match objects {
+        ObjectHandles::Door(_) => SceneFacts::default(),
+        ObjectHandles::Stack(h) => SceneFacts { table_z: h.table.top_z, half_heights: [h.half_a, h.half_b] },
+        ObjectHandles::Nut(h) => SceneFacts { table_z: h.table.top_z, half_heights: [h.half_thickness, 0.0] },
+    };
     let (objects, grasping) = match objects {
         ObjectHandles::Door(h) => (
             Objects::Door {
@@ -121,5 +136,5 @@ pub fn read(sim: &Simulation, objects: &ObjectHandles) -> Quantities {
             (Objects::Nut { nut, nut_rpy, handle_pos, peg_pos: h.peg_pos, nut_vel }, pads_touch_any(sim, &h.nut.geoms))
         }
     };
-    Quantities { ee: end_effector(sim), objects, grasping, actuator_force_abs_sum: force_abs_sum(sim) }
+    Quantities { ee: end_effector(sim), objects, scene, grasping, actuator_force_abs_sum: force_abs_sum(sim) }
 }

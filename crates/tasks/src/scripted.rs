@@ -291,15 +291,22 @@ pub fn pivot_in_grasp(object_up_z: f64, hand_quat: &[f64; 4]) -> f64 {
 
 /// The placed-state check of a put (after release and retreat).
 pub fn put_success(s: &PutSkill, q: &Quantities, table_z: f64, half_sizes: (f64, f64)) -> bool {
-    match (&q.objects, s.check) {
+    placed_within(s.check, s.xy_tolerance, s.z_tolerance, q, table_z, half_sizes)
+}
+
+/// The check of [`put_success`] with explicit tolerances, m: the object released and stacked on the base
+/// (plane offset below `xy_tolerance`, height gap below `z_tolerance`) or seated around its peg (per-axis
+/// plane offset below `xy_tolerance`, centre below `table_z + z_tolerance`).
+pub fn placed_within(check: PutCheck, xy_tolerance: f64, z_tolerance: f64, q: &Quantities, table_z: f64, half_sizes: (f64, f64)) -> bool {
+    match (&q.objects, check) {
         (Objects::Stack { block, base }, PutCheck::Stacked) => {
             let xy = (block.pos[0] - base.pos[0]).hypot(block.pos[1] - base.pos[1]);
             let dz = block.pos[2] - base.pos[2] - (half_sizes.0 + half_sizes.1);
-            xy < s.xy_tolerance && dz.abs() < s.z_tolerance && !q.grasping
+            xy < xy_tolerance && dz.abs() < z_tolerance && !q.grasping
         }
         (Objects::Nut { nut, peg_pos, .. }, PutCheck::Seated) => {
-            let near = (nut.pos[0] - peg_pos[0]).abs() < s.xy_tolerance && (nut.pos[1] - peg_pos[1]).abs() < s.xy_tolerance;
-            near && nut.pos[2] < table_z + s.z_tolerance && !q.grasping
+            let near = (nut.pos[0] - peg_pos[0]).abs() < xy_tolerance && (nut.pos[1] - peg_pos[1]).abs() < xy_tolerance;
+            near && nut.pos[2] < table_z + z_tolerance && !q.grasping
         }
         _ => false,
     }

@@ -183,6 +183,8 @@ pub enum Skill {
     Recentre(RecentreSkill),
     Realign(RealignSkill),
     Put(PutSkill),
+    /// The whole task under robosuite's staged reward: the end-to-end baseline's one learned stage.
+    Staged(crate::end_to_end::StagedReward),
 }
 
 impl Skill {
@@ -190,7 +192,7 @@ impl Skill {
     pub fn is_learned(&self) -> bool {
         // Exhaustive, so that a new kind must be classified here.
         match self {
-            Skill::Reach(_) | Skill::Turn(_) | Skill::Align(_) | Skill::Assemble(_) => true,
+            Skill::Reach(_) | Skill::Turn(_) | Skill::Align(_) | Skill::Assemble(_) | Skill::Staged(_) => true,
             Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => false,
         }
     }
@@ -217,6 +219,7 @@ impl Skill {
         let cost = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x <= 0.0), name, "must be finite and <= 0");
         let thr = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x > 0.0), name, "must be finite and > 0");
         match self {
+            Skill::Staged(s) => crate::end_to_end::validate(s),
             Skill::Reach(s) => {
                 cost("k", &s.k)?;
                 cost("k_distance/k_tilt", &[s.k_distance, s.k_tilt])?;
@@ -298,6 +301,7 @@ pub fn energy_reward(weight: f64, q: &Quantities) -> f64 {
 /// Returns `None` when the skill does not fit the task's objects (a config error caught at load).
 pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
     match skill {
+        Skill::Staged(s) => crate::end_to_end::evaluate(s, q),
         Skill::Reach(s) => {
             let t = reach_point(s.target, &s.offset, q)?;
             let e2 = sq_errors(&q.ee.pos, &t);

@@ -14,6 +14,7 @@ fn door_q(ee_pos: [f64; 3], handle: [f64; 3], hinge: f64, latch: f64) -> Quantit
     Quantities {
         ee: ee(ee_pos, [0.0; 3]),
         objects: Objects::Door { handle_pos: handle, door_pos: [0.0; 3], hinge, latch },
+        scene: Default::default(),
         grasping: false,
         actuator_force_abs_sum: 100.0,
     }
@@ -29,6 +30,7 @@ fn nut_q(ee_rpy: [f64; 3], nut_pos: [f64; 3], nut_yaw: f64) -> Quantities {
             peg_pos: [0.23, 0.10, 0.85],
             nut_vel: [0.0; 3],
         },
+        scene: Default::default(),
         grasping: false,
         actuator_force_abs_sum: 0.0,
     }
@@ -76,6 +78,7 @@ fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
     let stack_q = |quat: [f64; 4]| Quantities {
         ee: EndEffector { pos: [0.0; 3], quat, rpy: [0.0; 3], speed: 0.0 },
         objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.5; 3], quat: [1.0, 0.0, 0.0, 0.0] } },
+        scene: Default::default(),
         grasping: false,
         actuator_force_abs_sum: 0.0,
     };
@@ -99,6 +102,7 @@ fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
     let q = |speed: f64| Quantities {
         ee: EndEffector { pos: [0.0; 3], quat: [0.0, 1.0, 0.0, 0.0], rpy: [0.0; 3], speed },
         objects: Objects::Stack { block: Pose { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.5; 3], quat: [1.0, 0.0, 0.0, 0.0] } },
+        scene: Default::default(),
         grasping: false,
         actuator_force_abs_sum: 0.0,
     };
@@ -215,6 +219,7 @@ fn stacked_put_check() {
             block: Pose { pos: [dx, 0.0, 0.825 + 0.045 + dz], quat: [1.0, 0.0, 0.0, 0.0] },
             base: Pose { pos: [0.0, 0.0, 0.825], quat: [1.0, 0.0, 0.0, 0.0] },
         },
+        scene: Default::default(),
         grasping,
         actuator_force_abs_sum: 0.0,
     };
@@ -233,7 +238,7 @@ fn skills_that_do_not_fit_the_scene_are_refused() {
 
 fn stack_q(block: [f64; 3], base: [f64; 3]) -> Quantities {
     let pose = |pos| Pose { pos, quat: [1.0, 0.0, 0.0, 0.0] };
-    Quantities { ee: ee([0.0; 3], [0.0; 3]), objects: Objects::Stack { block: pose(block), base: pose(base) }, grasping: false, actuator_force_abs_sum: 0.0 }
+    Quantities { ee: ee([0.0; 3], [0.0; 3]), objects: Objects::Stack { block: pose(block), base: pose(base) }, scene: Default::default(), grasping: false, actuator_force_abs_sum: 0.0 }
 }
 
 #[test]

@@ -16,6 +16,31 @@ pub enum BenchCommand {
     Sac(SacArgs),
     /// Training env steps/s of one real stage (256 x 256, batch 256, one update per step) after the warm-up.
     Train(TrainArgs),
+    /// Seconds of a checkpoint with a full replay buffer: written whole, and incrementally (segments).
+    Checkpoint(CheckpointArgs),
+}
+
+/// Arguments of `bench checkpoint`.
+#[derive(Debug, Args)]
+pub struct CheckpointArgs {
+    /// Observation size (57: the nuts).
+    #[arg(long, default_value_t = 57, value_parser = at_least_one)]
+    obs: usize,
+    /// Action size (7: a stage that holds the gripper, as the nuts' assembly).
+    #[arg(long, default_value_t = 7, value_parser = at_least_one)]
+    act: usize,
+    /// Hidden width of both hidden layers.
+    #[arg(long, default_value_t = 128, value_parser = at_least_one)]
+    hidden: usize,
+    /// Transitions in the buffer (the round nut's assembly budget: 300 000).
+    #[arg(long, default_value_t = 300_000, value_parser = at_least_one)]
+    transitions: usize,
+    /// Transitions between two checkpoints (`training.checkpoint_min_env_steps` of the nut recipes).
+    #[arg(long, default_value_t = 20_000, value_parser = at_least_one)]
+    interval: usize,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Arguments of `bench train`.
@@ -111,6 +136,21 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
                 println!(
                     "{} {} threads {}: {:.1} training env steps/s ({:.0} % in updates, {:.0} % acting and stepping)",
                     r.task, r.stage, r.threads, r.train_env_steps_per_s, 100.0 * r.update_share, 100.0 * r.env_share
+                );
+            }
+            Ok(())
+        }
+        BenchCommand::Checkpoint(a) => {
+            let cfg = skillchain_rl::SacConfig { hidden: vec![a.hidden, a.hidden], ..Default::default() };
+            let scratch = std::env::temp_dir().join(format!("skillchain-bench-checkpoint-{}", std::process::id()));
+            let r = skillchain_rl::bench_checkpoint(&cfg, a.obs, a.act, a.transitions, a.interval, &scratch).map_err(|e| anyhow::anyhow!(e))?;
+            let _ = std::fs::remove_dir_all(&scratch);
+            if a.json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "{} transitions: full checkpoint {:.3} s ({:.0} MB), incremental after {} more {:.3} s ({:.1} MB)",
+                    r.transitions, r.full_s, r.full_bytes as f64 / 1e6, r.interval, r.incremental_s, r.incremental_bytes as f64 / 1e6
                 );
             }
             Ok(())

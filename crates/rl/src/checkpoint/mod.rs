@@ -1,8 +1,13 @@
-//! Full training checkpoints: one safetensors file holding every network, optimiser moment, log α,
-//! RNG state and (optionally) the replay buffer, plus a human-readable JSON copy of the metadata.
-//! The metadata inside the safetensors file is authoritative.
+//! Full training checkpoints: one safetensors file holding every network, optimiser moment, log α and
+//! RNG state, plus (optionally) the replay buffer as append-only segments beside it (`segments`: a
+//! checkpoint writes only the transitions pushed since the previous one), and a human-readable JSON copy
+//! of the metadata. The metadata inside the safetensors file is authoritative. Checkpoints of format 2,
+//! with the whole buffer inside the file, still load.
 
 pub(crate) mod io;
+mod segments;
+
+pub use segments::{Segment, SEGMENT_DIR};
 
 use std::path::{Path, PathBuf};
 
@@ -16,8 +21,10 @@ use crate::sac::UpdateStats;
 use crate::trainer::{Counters, Trainer};
 use io::{parse_json, read_file, write_atomic, TensorReader, TensorSet};
 
-/// Format version written and accepted by this code.
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 2;
+/// Format version written by this code (3: the replay buffer in segments).
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 3;
+/// The oldest format still read: 2, the replay buffer inside the checkpoint file.
+const OLDEST_FORMAT_READ: u32 = 2;
 /// File name of the tensors inside a checkpoint directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.safetensors";
 /// File name of the human-readable metadata copy.
@@ -26,12 +33,19 @@ pub const CHECKPOINT_META_FILE: &str = "checkpoint.json";
 const META_KEY: &str = "skillchain_checkpoint";
 
 /// Replay-buffer bookkeeping stored with a checkpoint.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BufferMeta {
-    /// Valid transitions (rows of the `buffer.*` tensors).
+    /// Valid transitions.
     pub len: usize,
     /// Ring write index.
     pub next: usize,
+    /// Transitions pushed in all (format 3; absent in format 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pushed: Option<u64>,
+    /// The segment files holding the buffer, oldest first (format 3); absent: the `buffer.*` tensors of
+    /// the checkpoint file hold it (format 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segments: Option<Vec<Segment>>,
 }
 
 /// Metadata of a training checkpoint.
@@ -102,13 +116,24 @@ impl Trainer {
     /// Writes a full checkpoint into directory `dir` (created if needed). Must be called between
     /// episodes; with `include_buffer` the replay buffer is stored so [`Trainer::load_checkpoint`]
     /// continues the run bit for bit.
-    pub fn save_checkpoint(&self, dir: &Path, include_buffer: bool) -> Result<PathBuf, CheckpointError> {
+    ///
+    /// The buffer goes into segment files under `dir/replay/`: only the transitions pushed since this
+    /// trainer's previous checkpoint into `dir` are written (all of them the first time). The segments are
+    /// written before the checkpoint file that lists them and unreferenced ones deleted after it, so a kill
+    /// at any moment leaves a complete checkpoint (the previous or this one).
+    pub fn save_checkpoint(&mut self, dir: &Path, include_buffer: bool) -> Result<PathBuf, CheckpointError> {
         if !self.at_episode_boundary() {
             return Err(CheckpointError::MidEpisode);
         }
         std::fs::create_dir_all(dir).map_err(io::io_err(dir))?;
         let path = dir.join(CHECKPOINT_FILE);
-        let meta = self.checkpoint_meta(include_buffer);
+        let segments = if include_buffer {
+            let have = self.saved_segments.as_ref().filter(|(d, _)| d == dir).map_or(&[][..], |(_, s)| s.as_slice());
+            Some(segments::write_new(&self.buffer, dir, have)?)
+        } else {
+            None
+        };
+        let meta = self.checkpoint_meta(segments.clone());
         let meta_json = serde_json::to_string_pretty(&meta).map_err(|e| CheckpointError::Corrupt { path: path.clone(), reason: e.to_string() })?;
         let mut set = TensorSet::default();
         self.agent_tensors(&mut set);
@@ -116,11 +141,11 @@ impl Trainer {
             // RNG states are small owned byte arrays.
             set.u8(*name, &rng_state(rng));
         }
-        if include_buffer {
-            self.buffer_tensors(&mut set);
-        }
         set.write_atomic(META_KEY, &meta_json, &path)?;
         write_atomic(&dir.join(CHECKPOINT_META_FILE), meta_json.as_bytes())?;
+        let segments = segments.unwrap_or_default();
+        segments::remove_unreferenced(dir, &segments);
+        self.saved_segments = Some((dir.to_path_buf(), segments));
         Ok(path)
     }
 
@@ -130,7 +155,7 @@ impl Trainer {
         let bytes = read_file(&path)?;
         let reader = TensorReader::parse(&bytes, &path, META_KEY)?;
         let meta: CheckpointMeta = parse_json(reader.meta(META_KEY, &path)?, &path)?;
-        if meta.format_version != CHECKPOINT_FORMAT_VERSION {
+        if !(OLDEST_FORMAT_READ..=CHECKPOINT_FORMAT_VERSION).contains(&meta.format_version) {
             return Err(CheckpointError::Version { found: meta.format_version, expected: CHECKPOINT_FORMAT_VERSION });
         }
         let mut t = Trainer::new(meta.obs_dim, meta.act_dim, &meta.config, meta.seed)?;
@@ -141,8 +166,13 @@ impl Trainer {
         }
         let [update, act, sample, reset, warmup]: [_; 5] = states.try_into().expect("five RNG streams");
         (t.sac.update_rng, t.sac.act_rng, t.sample_rng, t.reset_rng, t.warmup_rng) = (update, act, sample, reset, warmup);
-        if let Some(b) = meta.buffer {
-            t.restore_buffer(&reader, b, &path)?;
+        match meta.buffer {
+            Some(BufferMeta { segments: Some(segs), pushed: Some(pushed), .. }) => {
+                segments::read_into(&mut t.buffer, dir, &segs, pushed)?;
+                t.saved_segments = Some((dir.to_path_buf(), segs));
+            }
+            Some(b) => t.restore_buffer(&reader, b, &path)?,
+            None => {}
         }
         t.counters = meta.counters;
         t.last_update = if meta.has_last_update { Some(read_stats(&reader, "stats.trainer")?) } else { None };
@@ -170,7 +200,7 @@ impl Trainer {
         [&self.sac.update_rng, &self.sac.act_rng, &self.sample_rng, &self.reset_rng, &self.warmup_rng]
     }
 
-    fn checkpoint_meta(&self, include_buffer: bool) -> CheckpointMeta {
+    fn checkpoint_meta(&self, segments: Option<Vec<Segment>>) -> CheckpointMeta {
         let s = &self.sac;
         CheckpointMeta {
             format_version: CHECKPOINT_FORMAT_VERSION,
@@ -182,7 +212,7 @@ impl Trainer {
             updates: s.updates,
             adam_steps: [s.actor.adam.t, s.critics[0].adam.t, s.critics[1].adam.t],
             alpha_adam_step: s.alpha_adam.as_ref().map(|a| a.t),
-            buffer: include_buffer.then_some(BufferMeta { len: self.buffer.len, next: self.buffer.next }),
+            buffer: segments.map(|segs| BufferMeta { len: self.buffer.len, next: self.buffer.next, pushed: Some(self.buffer.pushed), segments: Some(segs) }),
             has_last_update: self.last_update.is_some(),
             has_anchor: s.anchor.is_some(),
         }
@@ -251,18 +281,7 @@ impl Trainer {
         Ok(())
     }
 
-    /// The filled part of the replay buffer.
-    fn buffer_tensors<'a>(&'a self, set: &mut TensorSet<'a>) {
-        let b = &self.buffer;
-        let (n, o, a) = (b.len, b.obs_dim(), b.act_dim());
-        set.f32("buffer.obs", vec![n, o], &b.obs[..n * o]);
-        set.f32("buffer.action", vec![n, a], &b.action[..n * a]);
-        set.f32("buffer.reward", vec![n], &b.reward[..n]);
-        set.f32("buffer.next_obs", vec![n, o], &b.next_obs[..n * o]);
-        set.f32("buffer.terminated", vec![n], &b.terminated[..n]);
-    }
-
-    /// Restores what [`Trainer::buffer_tensors`] wrote.
+    /// Restores a format-2 buffer: the filled part of the ring as `buffer.*` tensors of the checkpoint file.
     fn restore_buffer(&mut self, r: &TensorReader<'_>, meta: BufferMeta, path: &Path) -> Result<(), CheckpointError> {
         let b = &mut self.buffer;
         if meta.len > b.capacity() || meta.next >= b.capacity() {
@@ -276,6 +295,8 @@ impl Trainer {
         r.f32_into("buffer.next_obs", &[n, o], &mut b.next_obs[..n * o])?;
         r.f32_into("buffer.terminated", &[n], &mut b.terminated[..n])?;
         (b.len, b.next) = (meta.len, meta.next);
+        // Push indices consistent with the ring (slot `g % capacity` holds push `g`) for later segments.
+        b.pushed = if meta.len < b.capacity() { meta.len as u64 } else { (b.capacity() + meta.next) as u64 };
         Ok(())
     }
 }
