@@ -65,6 +65,10 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
     assert!(failures["median"]["xy_error_m"].as_f64().unwrap() > 0.0, "{failures}");
     let (ok, stdout, _) = run(&["plot", &run_dir.to_string_lossy(), &run_dir.to_string_lossy(), "--out", &tmp.path().to_string_lossy()]);
     assert!(ok && stdout.contains("reach.png"), "{stdout}");
+    let (ok, stdout, stderr) = run(&["plot", "--versus-steps", &run_dir.to_string_lossy(), "--out", &tmp.path().to_string_lossy()]);
+    assert!(ok && stdout.contains("success_vs_env_steps.png") && tmp.path().join("success_vs_env_steps.png").exists(), "{stdout}{stderr}");
+    let (ok, _, stderr) = run(&["plot", "--versus-steps", &tmp.path().to_string_lossy()]);
+    assert!(!ok && stderr.contains("run.json"), "a directory that is not a run is named: {stderr}");
 }
 
 #[test]

@@ -91,3 +91,49 @@ where
 pub fn plot_stage_curves(path: &Path, stage: &str, rows: &[EpisodeLog]) -> Result<(), PlotError> {
     plot_curves(path, &format!("stage '{stage}'"), &[Series { label: stage.to_string(), rows }])
 }
+
+/// One run on a cumulative env-step axis: its learned stages' CSVs in chain order.
+pub struct StepSeries<'a> {
+    pub label: String,
+    pub stages: Vec<&'a [EpisodeLog]>,
+}
+
+/// The moving training success of the stage in training against the run's cumulative env steps: a chain's
+/// stages follow one another on the axis (stage k starts where stage k-1's steps end), so a decomposed
+/// chain and an end-to-end run are drawn on the same budget scale. Stage boundaries are marked.
+///
+/// # Errors
+/// Drawing or file errors.
+pub fn plot_versus_steps(path: &Path, title: &str, runs: &[StepSeries<'_>]) -> Result<(), PlotError> {
+    register_font();
+    let tmp = path.with_extension("tmp.png");
+    {
+        let root = BitMapBackend::new(&tmp, (900, 420)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let root = root.titled(title, ("sans-serif", 20))?;
+        let total = |r: &StepSeries<'_>| r.stages.iter().map(|s| s.last().map_or(0, |l| l.env_steps)).sum::<u64>();
+        let max_x = runs.iter().map(total).max().unwrap_or(1).max(1) as f64;
+        let mut chart = ChartBuilder::on(&root).margin(12).x_label_area_size(36).y_label_area_size(56).build_cartesian_2d(0.0..max_x, 0.0..1.05)?;
+        chart.configure_mesh().x_desc("cumulative env steps").y_desc("moving training success").label_style(("sans-serif", 14)).draw()?;
+        for (i, run) in runs.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            let mut offset = 0u64;
+            let mut points = Vec::new();
+            for stage in &run.stages {
+                points.extend(stage.iter().map(|r| ((offset + r.env_steps) as f64, r.success_rate)));
+                offset += stage.last().map_or(0, |l| l.env_steps);
+                if run.stages.len() > 1 {
+                    chart.draw_series(std::iter::once(PathElement::new(vec![(offset as f64, 0.0), (offset as f64, 1.05)], color.mix(0.3))))?;
+                }
+            }
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))?
+                .label(run.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        chart.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 13)).draw()?;
+        root.present()?;
+    }
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
