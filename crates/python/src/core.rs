@@ -67,6 +67,9 @@ pub struct EnvArgs<'a> {
     pub pool_size: Option<usize>,
     pub pool_seed: u64,
     pub horizon: Option<usize>,
+    /// Whole task only: "staged" (the end-to-end recipe's staged reward) or "sparse" (1 at the final
+    /// criterion).
+    pub reward: &'a str,
 }
 
 /// The end of one step.
@@ -92,6 +95,23 @@ pub fn check_action(action: &[f32]) -> Result<(), String> {
     }
 }
 
+/// The whole task under the end-to-end recipe's staged reward: that recipe's one stage, with `horizon`
+/// (when given) as its episode length.
+fn staged_whole_task(args: &EnvArgs<'_>) -> Result<(Recipe, Option<String>), PyErr> {
+    let mut r = recipe(args.task, "end-to-end")?;
+    let name = r.stages()[0].name.clone();
+    if let Some(h) = args.horizon {
+        if h == 0 {
+            return Err(PyValueError::new_err("horizon must be at least 1"));
+        }
+        let task = r.task;
+        for cfg in std::iter::once(&mut r.base).chain(r.plans.iter_mut().map(|p| &mut p.cfg)) {
+            cfg.chains.of_mut(task)[0].horizon = Some(h);
+        }
+    }
+    Ok((r, Some(name)))
+}
+
 /// One environment with its seed stream.
 pub struct EnvCore {
     env: UserEnv,
@@ -111,9 +131,15 @@ impl EnvCore {
     /// # Errors
     /// Unknown task, recipe or stage; missing policies of earlier stages; start states that cannot be built.
     pub fn build(args: &EnvArgs<'_>) -> Result<Self, PyErr> {
-        let recipe = recipe(args.task, args.recipe)?;
+        let (recipe, stage) = match (args.stage, args.reward) {
+            (Some(stage), _) => (recipe(args.task, args.recipe)?, Some(stage.to_string())),
+            // The named recipe is still checked, so that a misspelt one is an error, not ignored.
+            (None, "staged") => recipe(args.task, args.recipe).and_then(|_| staged_whole_task(args))?,
+            (None, "sparse") => (recipe(args.task, args.recipe)?, None),
+            (None, other) => return Err(PyValueError::new_err(format!("reward must be 'staged' or 'sparse', got '{other}'"))),
+        };
         let dir = args.policies.clone().unwrap_or_else(|| shipped_policies(repo_root(), recipe.task, &recipe.name));
-        let req = UserEnvRequest { recipe: &recipe, stage: args.stage, policies_dir: &dir, pool_size: args.pool_size, pool_seed: args.pool_seed, horizon: args.horizon };
+        let req = UserEnvRequest { recipe: &recipe, stage: stage.as_deref(), policies_dir: &dir, pool_size: args.pool_size, pool_seed: args.pool_seed, horizon: args.horizon };
         let env = UserEnv::build(&req).map_err(build_error)?;
         let obs = vec![0.0; env.obs_dim()];
         Ok(Self { env, task: recipe.task, stage: args.stage.map(str::to_string), seeds: ChaCha8Rng::seed_from_u64(0), seeded: false, obs, started: false, ended: false })

@@ -24,9 +24,10 @@ pub fn info<'py>(py: Python<'py>, end: &StepEnd) -> PyResult<Bound<'py, PyDict>>
 #[pymethods]
 impl Env {
     #[new]
-    #[pyo3(signature = (task, stage = None, recipe = "paper", policies = None, pool_size = None, pool_seed = 0, horizon = None))]
-    fn new(py: Python<'_>, task: &str, stage: Option<&str>, recipe: &str, policies: Option<PathBuf>, pool_size: Option<usize>, pool_seed: u64, horizon: Option<usize>) -> PyResult<Self> {
-        let args = EnvArgs { task, stage, recipe, policies, pool_size, pool_seed, horizon };
+    #[pyo3(signature = (task, stage = None, recipe = "paper", policies = None, pool_size = None, pool_seed = 0, horizon = None, reward = "staged"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(py: Python<'_>, task: &str, stage: Option<&str>, recipe: &str, policies: Option<PathBuf>, pool_size: Option<usize>, pool_seed: u64, horizon: Option<usize>, reward: &str) -> PyResult<Self> {
+        let args = EnvArgs { task, stage, recipe, policies, pool_size, pool_seed, horizon, reward };
         // Building a later stage's start states runs the earlier stages' policies: seconds to minutes.
         Ok(Self { core: py.allow_threads(|| EnvCore::build(&args))? })
     }

@@ -27,12 +27,13 @@ impl VectorEnv {
 #[pymethods]
 impl VectorEnv {
     #[new]
-    #[pyo3(signature = (task, stage = None, num_envs = 2, recipe = "paper", policies = None, pool_size = None, pool_seed = 0, horizon = None))]
-    fn new(py: Python<'_>, task: &str, stage: Option<&str>, num_envs: usize, recipe: &str, policies: Option<PathBuf>, pool_size: Option<usize>, pool_seed: u64, horizon: Option<usize>) -> PyResult<Self> {
+    #[pyo3(signature = (task, stage = None, num_envs = 2, recipe = "paper", policies = None, pool_size = None, pool_seed = 0, horizon = None, reward = "staged"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(py: Python<'_>, task: &str, stage: Option<&str>, num_envs: usize, recipe: &str, policies: Option<PathBuf>, pool_size: Option<usize>, pool_seed: u64, horizon: Option<usize>, reward: &str) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
-        let args = EnvArgs { task, stage, recipe, policies, pool_size, pool_seed, horizon };
+        let args = EnvArgs { task, stage, recipe, policies, pool_size, pool_seed, horizon, reward };
         // One build (its start states), then copies: every env resets from the same pool.
         let first = py.allow_threads(|| EnvCore::build(&args))?;
         let mut envs = Vec::with_capacity(num_envs);

@@ -1,4 +1,5 @@
 """Gymnasium's own checker on every learned stage env and every whole-task env of the paper recipes."""
+import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
@@ -37,3 +38,21 @@ def test_every_env_is_registered_with_gymnasium():
     ids = [k for k in gym.registry if k.startswith("skillchain/")]
     assert "skillchain/NutRound-reach-above-v0" in ids and "skillchain/Stack-v0" in ids
     assert len(ids) == len(STAGES) + 4
+
+
+@pytest.mark.parametrize("task", skillchain.tasks())
+def test_whole_task_staged_reward_is_dense_and_sparse_reward_is_zero_before_success(task):
+    staged = skillchain.make(task, seed=3)
+    sparse = skillchain.make(task, seed=3, reward="sparse")
+    staged.reset(), sparse.reset()
+    a = np.zeros(8, np.float32)
+    r_staged = [staged.step(a)[1] for _ in range(5)]
+    r_sparse = [sparse.step(a)[1] for _ in range(5)]
+    # robosuite's reaching term alone gives 1 - tanh(10 d) > 0 while the hand is off the handle / object.
+    assert all(0.0 < r < 1.0 for r in r_staged), r_staged
+    assert r_sparse == [0.0] * 5
+
+
+def test_whole_task_reward_must_be_staged_or_sparse():
+    with pytest.raises(ValueError, match="reward must be 'staged' or 'sparse', got 'dense'"):
+        skillchain.make("door", reward="dense")

@@ -19,8 +19,11 @@ class SkillchainEnv(gym.Env):
     recipe's shipped earlier stages hand over (Remark 1), built once at construction from fresh resets of
     seed `pool_seed`.
 
-    Without `stage`, the whole task from fresh resets with the chain's final success as a sparse reward
-    (1 on the step it holds, which terminates), `truncated` after `horizon` steps (default 500).
+    Without `stage`, the whole task from fresh resets, `truncated` after `horizon` steps (default 500).
+    `reward="staged"` (default) gives the end-to-end recipe's staged dense reward (robosuite-style terms,
+    `recipes/<task>/end-to-end.toml`), with `info["success"]` at the paper's final criterion and episodes
+    that run on after success, as that recipe trains; `reward="sparse"` gives 1 on the step the chain's
+    final success holds, which terminates. `reward` is ignored for a stage env.
 
     `policies` replaces the shipped policies directory (a run directory from `skillchain train`).
     """
@@ -30,10 +33,10 @@ class SkillchainEnv(gym.Env):
     def __init__(self, task: str, stage: Optional[str] = None, recipe: str = "paper", seed: Optional[int] = None,
                  render_mode: Optional[str] = None, policies: Optional[str] = None, pool_size: Optional[int] = None,
                  pool_seed: int = 0, horizon: Optional[int] = None, width: int = 480, height: int = 360,
-                 camera: str = "front"):
+                 camera: str = "front", reward: str = "staged"):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self._env = _native.Env(task, stage, recipe, policies, pool_size, pool_seed, horizon)
+        self._env = _native.Env(task, stage, recipe, policies, pool_size, pool_seed, horizon, reward)
         self.task, self.stage, self.recipe = task, stage, recipe
         self.render_mode = render_mode
         self._render_args = (width, height, camera)
@@ -77,5 +80,5 @@ class SkillchainEnv(gym.Env):
 def make(task: str, stage: Optional[str] = None, recipe: str = "paper", seed: Optional[int] = None,
          render_mode: Optional[str] = None, **kwargs) -> SkillchainEnv:
     """A stage env (`stage` given) or the whole task; `seed` seeds the first `reset()`. Other keywords go to
-    `SkillchainEnv` (policies, pool_size, pool_seed, horizon, width, height, camera)."""
+    `SkillchainEnv` (policies, pool_size, pool_seed, horizon, width, height, camera, reward)."""
     return SkillchainEnv(task, stage=stage, recipe=recipe, seed=seed, render_mode=render_mode, **kwargs)

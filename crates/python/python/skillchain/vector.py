@@ -21,8 +21,8 @@ class VectorEnv(gym.vector.VectorEnv):
 
     def __init__(self, task: str, stage: Optional[str] = None, num_envs: int = 2, recipe: str = "paper",
                  policies: Optional[str] = None, pool_size: Optional[int] = None, pool_seed: int = 0,
-                 horizon: Optional[int] = None):
-        self._vec = _native.VectorEnv(task, stage, num_envs, recipe, policies, pool_size, pool_seed, horizon)
+                 horizon: Optional[int] = None, reward: str = "staged"):
+        self._vec = _native.VectorEnv(task, stage, num_envs, recipe, policies, pool_size, pool_seed, horizon, reward)
         self.num_envs = num_envs
         self.single_observation_space = gym.spaces.Box(-np.inf, np.inf, shape=(self._vec.obs_dim,), dtype=np.float32)
         self.single_action_space = gym.spaces.Box(-1.0, 1.0, shape=(8,), dtype=np.float32)
