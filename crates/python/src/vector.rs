@@ -1,10 +1,11 @@
-//! `_native.VectorEnv`: N environments stepped on Rust worker threads with the GIL released, with
-//! Gymnasium 1.x's next-step autoreset.
+//! `_native.VectorEnv`: N environments stepped on Rust threads (the caller's and persistent helpers, see
+//! `skillchain_rl::lanes`) with the GIL released, with Gymnasium 1.x's next-step autoreset.
 use crate::core::{sim_error, EnvArgs, EnvCore, StepEnd, ACTION_DIM};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rayon::prelude::*;
+use skillchain_rl::lanes::Lanes;
+use skillchain_sim::SimError;
 use std::path::PathBuf;
 
 /// N copies of one environment.
@@ -12,7 +13,13 @@ use std::path::PathBuf;
 pub struct VectorEnv {
     envs: Vec<EnvCore>,
     obs_dim: usize,
+    lanes: Lanes,
 }
+
+/// One env's slot in a parallel step: the env, its action row, its result.
+type Slot<'a> = (&'a mut EnvCore, &'a [f32], Option<Result<StepEnd, String>>);
+/// One env's slot in a parallel reset: the env, its seed, its result.
+type ResetSlot<'a> = (&'a mut EnvCore, Option<u64>, Option<Result<(), SimError>>);
 
 /// Arrays of one vector step: observations (N x obs_dim), rewards, terminated, truncated, success.
 type VectorStep<'py> = (Bound<'py, PyArray2<f32>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<bool>>);
@@ -42,7 +49,7 @@ impl VectorEnv {
         }
         envs.insert(0, first);
         let obs_dim = envs[0].obs.len();
-        Ok(Self { envs, obs_dim })
+        Ok(Self { lanes: Lanes::new(envs.len()), envs, obs_dim })
     }
 
     #[getter]
@@ -60,8 +67,10 @@ impl VectorEnv {
         if seeds.len() != self.envs.len() {
             return Err(PyValueError::new_err(format!("{} seeds for {} envs", seeds.len(), self.envs.len())));
         }
-        let envs = &mut self.envs;
-        py.allow_threads(|| envs.par_iter_mut().zip(seeds).try_for_each(|(e, s)| e.reset(s))).map_err(sim_error)?;
+        let (envs, lanes) = (&mut self.envs, &self.lanes);
+        let mut slots: Vec<ResetSlot<'_>> = envs.iter_mut().zip(seeds).map(|(e, s)| (e, s, None)).collect();
+        py.allow_threads(|| lanes.run(&mut slots, &|_, (e, s, out)| *out = Some(e.reset(*s))));
+        slots.into_iter().try_for_each(|(_, _, out)| out.expect("every env was reset")).map_err(sim_error)?;
         self.observations(py)
     }
 
@@ -73,10 +82,10 @@ impl VectorEnv {
             return Err(PyValueError::new_err(format!("actions must have shape ({}, {ACTION_DIM}), got {shape:?}", self.envs.len())));
         }
         let actions = actions.as_slice().map_err(|_| PyValueError::new_err("actions must be a C-contiguous float32 array"))?;
-        let envs = &mut self.envs;
-        let ends: Vec<StepEnd> = py
-            .allow_threads(|| envs.par_iter_mut().zip(actions.par_chunks(ACTION_DIM)).enumerate().map(|(i, (e, a))| e.step_or_autoreset(a).map_err(|m| format!("env {i}: {m}"))).collect::<Result<_, _>>())
-            .map_err(PyValueError::new_err)?;
+        let (envs, lanes) = (&mut self.envs, &self.lanes);
+        let mut slots: Vec<Slot<'_>> = envs.iter_mut().zip(actions.chunks(ACTION_DIM)).map(|(e, a)| (e, a, None)).collect();
+        py.allow_threads(|| lanes.run(&mut slots, &|i, (e, a, out)| *out = Some(e.step_or_autoreset(a).map_err(|m| format!("env {i}: {m}")))));
+        let ends: Vec<StepEnd> = slots.into_iter().map(|(_, _, out)| out.expect("every env was stepped")).collect::<Result<_, _>>().map_err(PyValueError::new_err)?;
         let rewards: Vec<f64> = ends.iter().map(|e| f64::from(e.reward)).collect();
         let column = |f: fn(&StepEnd) -> bool| PyArray1::from_vec(py, ends.iter().map(f).collect());
         Ok((self.observations(py)?, PyArray1::from_vec(py, rewards), column(|e| e.terminated), column(|e| e.truncated), column(|e| e.facts.success)))

@@ -19,6 +19,7 @@ pub mod buffer;
 pub mod config;
 pub mod env;
 pub mod error;
+pub mod lanes;
 pub mod linalg;
 pub mod mlp;
 pub mod rng;

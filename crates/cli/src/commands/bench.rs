@@ -87,6 +87,9 @@ pub struct SacArgs {
     /// Threads of each GEMM.
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     gemm_threads: usize,
+    /// Shards of the batch computed on that many threads (`sac.threads`).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+    threads: usize,
     /// Run the twin critics on two threads.
     #[arg(long)]
     parallel_critics: bool,
@@ -157,7 +160,7 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
         }
         BenchCommand::Sac(a) => {
             skillchain_rl::linalg::set_gemm_threads(a.gemm_threads);
-            let cfg = skillchain_rl::SacConfig { hidden: vec![a.hidden, a.hidden], batch: a.batch, buffer_size: skillchain_rl::bench::BENCH_BUFFER.max(a.batch), parallel_critics: a.parallel_critics, ..Default::default() };
+            let cfg = skillchain_rl::SacConfig { hidden: vec![a.hidden, a.hidden], batch: a.batch, buffer_size: skillchain_rl::bench::BENCH_BUFFER.max(a.batch), parallel_critics: a.parallel_critics, threads: a.threads, ..Default::default() };
             let r = skillchain_rl::bench_sac_config(&cfg, a.obs, a.act, a.updates, 0)?;
             if a.json {
                 println!("{}", serde_json::to_string(&r)?);

@@ -1,9 +1,28 @@
 //! The three SAC losses and their gradients. Noise is drawn beforehand into the workspace, so each
 //! function is a deterministic function of the parameters (which the finite-difference tests rely on).
-//! Per-critic work runs through [`run_pair`], sequentially or on two threads with identical results.
+//! They read the networks through [`Nets`] and write only a workspace and gradient buffers, so that
+//! shards of one batch can run them side by side (`sac.threads`, see `shards.rs`). Per-critic work runs
+//! through [`run_pair`], sequentially or on two threads with identical results.
 
-use super::Sac;
+use super::squash::LogStdBounds;
+use super::Workspace;
 use crate::buffer::Batch;
+use crate::mlp::Mlp;
+
+/// The networks and settings the losses read, never write.
+pub(crate) struct Nets<'a> {
+    pub actor: &'a Mlp,
+    pub critics: [&'a Mlp; 2],
+    pub targets: [&'a Mlp; 2],
+    /// The warm start's actor and the weight λ of the pull toward it (`anchor_weight`), when on.
+    pub anchor: Option<(&'a Mlp, f32)>,
+    pub bounds: LogStdBounds,
+    pub obs_dim: usize,
+    pub act_dim: usize,
+    pub gamma: f32,
+    /// Run the two critics' passes on two threads (`parallel_critics`).
+    pub parallel: bool,
+}
 
 /// Writes the critic input rows `[obs ‖ act]` into `sa`.
 fn concat_rows(sa: &mut [f32], obs: &[f32], act: &[f32], obs_dim: usize, act_dim: usize) {
@@ -34,19 +53,17 @@ pub(crate) fn alpha_loss_grad(log_alpha: f32, log_pi_mean: f32, target_entropy: 
     (log_alpha * g, g)
 }
 
-impl Sac {
-    /// Bellman targets y = r + γ(1 − terminated)(min Q̄(s', a') − α log π(a'|s')) with a' ~ π(·|s')
-    /// drawn with `work.eps_next`. A terminated row gets exactly y = r; truncations are never masked.
-    pub(crate) fn critic_target(&mut self, batch: &Batch, alpha: f32) {
-        let (o, a, gamma) = (self.obs_dim, self.act_dim, self.cfg.gamma as f32);
-        let w = &mut self.work;
-        self.actor.net.forward(&batch.next_obs, &mut w.actor_b);
+/// Bellman targets y = r + γ(1 − terminated)(min Q̄(s', a') − α log π(a'|s')) with a' ~ π(·|s') drawn
+/// with `w.eps_next`, into `w.y`. A terminated row gets exactly y = r; truncations are never masked.
+pub(crate) fn critic_target(n: &Nets<'_>, w: &mut Workspace, batch: &Batch, alpha: f32) {
+        let (o, a, gamma) = (n.obs_dim, n.act_dim, n.gamma);
+        n.actor.forward(&batch.next_obs, &mut w.actor_b);
         w.sample_b.eps.copy_from_slice(&w.eps_next);
-        w.sample_b.compute(w.actor_b.output(), self.bounds);
+        w.sample_b.compute(w.actor_b.output(), n.bounds);
         concat_rows(&mut w.sa, &batch.next_obs, &w.sample_b.action, o, a);
         let [c0, c1] = &mut w.critic_b;
         let sa = &w.sa;
-        run_pair(self.cfg.parallel_critics, [(&self.targets[0], c0), (&self.targets[1], c1)], |(t, cache)| t.forward(sa, cache));
+        run_pair(n.parallel, [(n.targets[0], c0), (n.targets[1], c1)], |(t, cache)| t.forward(sa, cache));
         let (q1, q2) = (w.critic_b[0].output(), w.critic_b[1].output());
         for i in 0..batch.size {
             w.y[i] = if batch.terminated[i] > 0.5 {
@@ -56,20 +73,19 @@ impl Sac {
                 batch.reward[i] + gamma * soft_v
             };
         }
-    }
+}
 
-    /// Critic loss mean_b[½(Q1 − y)² + ½(Q2 − y)²] with gradients into each critic's buffer.
-    /// Needs [`Sac::critic_target`] first. Returns (loss, mean Q1).
-    pub(crate) fn critic_grads(&mut self, batch: &Batch) -> (f32, f32) {
-        let (o, a, n) = (self.obs_dim, self.act_dim, batch.size);
-        let w = &mut self.work;
+/// Critic loss Σ_rows inv_n·[½(Q1 − y)² + ½(Q2 − y)²] with gradients into `grads` (one buffer per
+/// critic, overwritten); `inv_n` is 1 / the whole batch's size, so that shards' losses and gradients
+/// add up to the batch's. Needs [`critic_target`] first. Returns (loss, inv_n·ΣQ1).
+pub(crate) fn critic_grads(n: &Nets<'_>, w: &mut Workspace, batch: &Batch, grads: [&mut [f32]; 2], inv_n: f32) -> (f32, f32) {
+        let (o, a) = (n.obs_dim, n.act_dim);
         concat_rows(&mut w.sa, &batch.obs, &batch.action, o, a);
-        let inv_n = 1.0 / n as f32;
         let (sa, y) = (&w.sa, &w.y);
-        let [t0, t1] = &mut self.critics;
+        let [g0, g1] = grads;
         let [c0, c1] = &mut w.critic_b;
-        let losses = run_pair(self.cfg.parallel_critics, [(t0, c0), (t1, c1)], |(c, cache)| {
-            c.net.forward(sa, cache);
+        let losses = run_pair(n.parallel, [(n.critics[0], c0, g0), (n.critics[1], c1, g1)], |(net, cache, g)| {
+            net.forward(sa, cache);
             let (q, d) = cache.output_and_d_output();
             let mut loss = 0.0f32;
             for ((d, &q), &y) in d.iter_mut().zip(q).zip(y) {
@@ -77,38 +93,32 @@ impl Sac {
                 loss += 0.5 * diff * diff * inv_n;
                 *d = diff * inv_n;
             }
-            c.net.backward(sa, cache, Some(&mut c.grads), None);
+            net.backward(sa, cache, Some(g), None);
             loss
         });
         let q_mean = w.critic_b[0].output().iter().map(|q| q * inv_n).sum();
         (losses[0] + losses[1], q_mean)
-    }
+}
 
-    /// Adam steps of both critics.
-    pub(crate) fn critic_steps(&mut self) {
-        let [t0, t1] = &mut self.critics;
-        run_pair(self.cfg.parallel_critics, [t0, t1], |c| c.step());
-    }
-
-    /// Actor loss mean_b(α log π(ã|s) − min(Q1, Q2)(s, ã)), ã = tanh(μ + σ·eps_pi), with gradients
-    /// into the actor's buffer (critics are held fixed). Returns (loss, mean log π).
-    pub(crate) fn actor_grads(&mut self, batch: &Batch, alpha: f32) -> (f32, f32) {
-        let (o, a, n) = (self.obs_dim, self.act_dim, batch.size);
-        let (inv_n, par) = (1.0 / n as f32, self.cfg.parallel_critics);
-        let w = &mut self.work;
-        self.actor.net.forward(&batch.obs, &mut w.actor_b);
+/// Actor loss Σ_rows inv_n·(α log π(ã|s) − min(Q1, Q2)(s, ã)), ã = tanh(μ + σ·eps_pi), with gradients
+/// into `grads` (overwritten; critics held fixed); `inv_n` as in [`critic_grads`]. Returns (loss,
+/// inv_n·Σ log π).
+pub(crate) fn actor_grads(n: &Nets<'_>, w: &mut Workspace, batch: &Batch, grads: &mut [f32], alpha: f32, inv_n: f32) -> (f32, f32) {
+        let (o, a, rows) = (n.obs_dim, n.act_dim, batch.size);
+        let par = n.parallel;
+        n.actor.forward(&batch.obs, &mut w.actor_b);
         w.sample_b.eps.copy_from_slice(&w.eps_pi);
-        w.sample_b.compute(w.actor_b.output(), self.bounds);
+        w.sample_b.compute(w.actor_b.output(), n.bounds);
         concat_rows(&mut w.sa, &batch.obs, &w.sample_b.action, o, a);
         let sa = &w.sa;
         let [c0, c1] = &mut w.critic_b;
-        let [n0, n1] = &self.critics;
-        run_pair(par, [(n0, &mut *c0), (n1, &mut *c1)], |(c, cache)| c.net.forward(sa, cache));
+        let [n0, n1] = n.critics;
+        run_pair(par, [(n0, &mut *c0), (n1, &mut *c1)], |(c, cache)| c.forward(sa, cache));
         let (c0, c1) = (&*c0, &*c1);
         let (mut loss, mut log_pi_mean) = (0.0f32, 0.0f32);
         let (q1s, q2s) = (c0.output(), c1.output());
         w.min_rows.iter_mut().for_each(Vec::clear);
-        for i in 0..n {
+        for i in 0..rows {
             let (q1, q2) = (q1s[i], q2s[i]);
             let lp = w.sample_b.log_prob[i];
             loss += (alpha * lp - q1.min(q2)) * inv_n;
@@ -132,7 +142,7 @@ impl Sac {
                 sub_sa[j * width..(j + 1) * width].copy_from_slice(&sa[i * width..(i + 1) * width]);
             }
             sub.d_output_mut().fill(-inv_n);
-            c.net.backward(sub_sa, sub, None, Some((&mut d_act[..rows.len() * a], o)));
+            c.backward(sub_sa, sub, None, Some((&mut d_act[..rows.len() * a], o)));
         });
         for (rows, sub) in w.min_rows.iter().zip(&w.sub_d_act) {
             for (j, &i) in rows.iter().enumerate() {
@@ -141,14 +151,13 @@ impl Sac {
         }
         w.d_logp.fill(alpha * inv_n);
         let (head, d_head) = w.actor_b.output_and_d_output();
-        w.sample_b.backward(head, &w.d_act, &w.d_logp, self.bounds, d_head);
-        if let Some(anchor) = self.anchor.as_ref().filter(|_| self.cfg.anchor_weight > 0.0) {
+        w.sample_b.backward(head, &w.d_act, &w.d_logp, n.bounds, d_head);
+        if let Some((anchor, weight)) = n.anchor {
             anchor.forward(&batch.obs, &mut w.anchor_b);
-            loss += add_anchor_term(self.cfg.anchor_weight as f32 * inv_n, a, w.anchor_b.output(), head, d_head);
+            loss += add_anchor_term(weight * inv_n, a, w.anchor_b.output(), head, d_head);
         }
-        self.actor.net.backward(&batch.obs, &mut w.actor_b, Some(&mut self.actor.grads), None);
+        n.actor.backward(&batch.obs, &mut w.actor_b, Some(grads), None);
         (loss, log_pi_mean)
-    }
 }
 
 /// Adds `weight · Σ (μ − μ₀)²` over the rows' pre-tanh action means (the first `act` columns of each

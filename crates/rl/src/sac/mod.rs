@@ -1,6 +1,7 @@
 //! The Soft Actor-Critic agent (Haarnoja et al. 2018, SAC-v2 with automatic temperature).
 
 mod losses;
+mod shards;
 pub mod squash;
 #[cfg(test)]
 mod tests;
@@ -110,6 +111,10 @@ pub struct Sac {
     pub(crate) updates: u64,
     pub(crate) last_stats: UpdateStats,
     pub(crate) work: Workspace,
+    /// The batch's shards with their own workspaces and gradients when `threads` > 1 (else empty).
+    pub(crate) shards: Vec<shards::Shard>,
+    /// The threads the shards run on (shared by clones; one update at a time).
+    pub(crate) lanes: std::sync::Arc<crate::lanes::Lanes>,
 }
 
 /// Adam hyperparameters from the config at learning rate `lr`.
@@ -118,8 +123,8 @@ fn adam_params(cfg: &SacConfig, lr: f64) -> AdamParams {
 }
 
 impl Workspace {
-    fn new(obs_dim: usize, act_dim: usize, cfg: &SacConfig, actor: &MlpShape, critic: &MlpShape) -> Self {
-        let b = cfg.batch;
+    /// Buffers for batches of `b` rows.
+    pub(crate) fn new(obs_dim: usize, act_dim: usize, b: usize, actor: &MlpShape, critic: &MlpShape) -> Self {
         let zeros = |n: usize| vec![0.0f32; n];
         Workspace {
             actor_b: MlpCache::new(actor, b),
@@ -183,7 +188,9 @@ impl Sac {
             act_rng: stream(seed, Stream::Act),
             updates: 0,
             last_stats: UpdateStats::default(),
-            work: Workspace::new(obs_dim, act_dim, cfg, &actor_shape, &critic_shape),
+            work: Workspace::new(obs_dim, act_dim, cfg.batch, &actor_shape, &critic_shape),
+            shards: shards::Shard::split_batch(cfg.batch, cfg.threads).into_iter().map(|rows| shards::Shard::new(obs_dim, act_dim, rows, &actor_shape, &critic_shape)).collect(),
+            lanes: std::sync::Arc::new(crate::lanes::Lanes::new(shards::Shard::split_batch(cfg.batch, cfg.threads).len())),
         })
     }
 
@@ -210,36 +217,77 @@ impl Sac {
     /// is its value at the start of the update.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         self.check_batch(batch)?;
-        crate::linalg::set_gemm_threads(self.cfg.threads);
-        let stats = self.update_inner(batch);
-        crate::linalg::set_gemm_threads(1);
-        stats
-    }
-
-    fn update_inner(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
         fill_normal(&mut self.update_rng, &mut self.work.eps_next);
         fill_normal(&mut self.update_rng, &mut self.work.eps_pi);
         let alpha = self.alpha();
-        self.critic_target(batch, alpha);
-        let (critic_loss, q_mean) = self.critic_grads(batch);
-        self.critic_steps();
+        let sharded = !self.shards.is_empty();
+        // The targets' Polyak move reads only the stepped critics, so it comes right after their step.
+        let (critic_loss, q_mean) = if sharded {
+            self.load_shards(batch);
+            let out = self.sharded_critic_grads(alpha);
+            self.sharded_critic_steps();
+            out
+        } else {
+            self.critic_target(batch, alpha);
+            let out = self.critic_grads(batch);
+            self.critic_steps();
+            let tau = self.cfg.tau as f32;
+            for (t, c) in self.targets.iter_mut().zip(&self.critics) {
+                t.polyak_from(&c.net, tau);
+            }
+            out
+        };
         let mut stats = UpdateStats { critic_loss, q_mean, alpha, actor_updated: false, ..self.last_stats };
         let actor_due = self.updates >= self.cfg.actor_warmup_updates && self.updates.checked_rem(self.cfg.policy_delay as u64) == Some(0);
         if actor_due {
-            let (actor_loss, log_pi_mean) = self.actor_grads(batch, alpha);
-            self.actor.step();
+            let (actor_loss, log_pi_mean) = if sharded {
+                self.sharded_actor_step(alpha)
+            } else {
+                let out = self.actor_grads(batch, alpha);
+                self.actor.step();
+                out
+            };
             stats.alpha_loss = self.alpha_step(log_pi_mean);
             stats.actor_loss = actor_loss;
             stats.log_pi_mean = log_pi_mean;
             stats.actor_updated = true;
         }
-        let tau = self.cfg.tau as f32;
-        for (t, c) in self.targets.iter_mut().zip(&self.critics) {
-            t.polyak_from(&c.net, tau);
-        }
         self.updates += 1;
         self.last_stats = stats;
         Ok(stats)
+    }
+
+    /// The read-only networks beside what the losses write: the workspace and the gradient buffers of
+    /// the actor and of both critics.
+    pub(crate) fn split(&mut self) -> (losses::Nets<'_>, &mut Workspace, &mut Vec<f32>, [&mut Vec<f32>; 2], &mut [shards::Shard]) {
+        let Sac { cfg, actor, critics: [c0, c1], targets: [t0, t1], anchor, bounds, obs_dim, act_dim, work, shards, .. } = self;
+        let anchor = anchor.as_ref().filter(|_| cfg.anchor_weight > 0.0).map(|a| (a, cfg.anchor_weight as f32));
+        let nets = losses::Nets { actor: &actor.net, critics: [&c0.net, &c1.net], targets: [t0, t1], anchor, bounds: *bounds, obs_dim: *obs_dim, act_dim: *act_dim, gamma: cfg.gamma as f32, parallel: cfg.parallel_critics };
+        (nets, work, &mut actor.grads, [&mut c0.grads, &mut c1.grads], shards)
+    }
+
+    /// Bellman targets of the whole batch into `work.y` (see [`losses::critic_target`]).
+    pub(crate) fn critic_target(&mut self, batch: &Batch, alpha: f32) {
+        let (nets, work, ..) = self.split();
+        losses::critic_target(&nets, work, batch, alpha);
+    }
+
+    /// Critic loss and gradients of the whole batch (see [`losses::critic_grads`]). Returns (loss, mean Q1).
+    pub(crate) fn critic_grads(&mut self, batch: &Batch) -> (f32, f32) {
+        let (nets, work, _, [g0, g1], _) = self.split();
+        losses::critic_grads(&nets, work, batch, [g0, g1], 1.0 / batch.size as f32)
+    }
+
+    /// Actor loss and gradients of the whole batch (see [`losses::actor_grads`]). Returns (loss, mean log π).
+    pub(crate) fn actor_grads(&mut self, batch: &Batch, alpha: f32) -> (f32, f32) {
+        let (nets, work, grads, ..) = self.split();
+        losses::actor_grads(&nets, work, batch, grads, alpha, 1.0 / batch.size as f32)
+    }
+
+    /// Adam steps of both critics.
+    pub(crate) fn critic_steps(&mut self) {
+        let [t0, t1] = &mut self.critics;
+        losses::run_pair(self.cfg.parallel_critics, [t0, t1], |c| c.step());
     }
 
     /// Checks the batch against the agent's dimensions and configured batch size.

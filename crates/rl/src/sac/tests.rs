@@ -247,23 +247,35 @@ fn phase_timing() {
 }
 
 #[test]
-fn two_gemm_threads_replay_bit_for_bit() {
-    // Big enough for faer to split the products between the threads (256 rows of 128-wide layers).
-    let (obs, act, n) = (12, 3, 256);
+fn sharded_updates_replay_bit_for_bit_and_match_one_thread() {
+    let (obs, act, n) = (12, 3, 64);
     let mut rng = crate::rng::stream(3, crate::rng::Stream::Sample);
     let mut batch = crate::buffer::Batch::new(n, obs, act);
     for v in batch.obs.iter_mut().chain(batch.next_obs.iter_mut()).chain(batch.action.iter_mut()).chain(batch.reward.iter_mut()) {
         *v = rand::Rng::gen_range(&mut rng, -1.0..1.0);
     }
     let run = |threads: usize| {
-        let cfg = SacConfig { hidden: vec![128, 128], batch: n, buffer_size: n, threads, ..SacConfig::default() };
+        let cfg = SacConfig { hidden: vec![16, 16], batch: n, buffer_size: n, threads, ..SacConfig::default() };
         let mut sac = Sac::new(obs, act, &cfg, 4).expect("valid");
-        for _ in 0..3 {
-            sac.update(&batch).expect("fits");
-        }
-        sac.actor.net.params.iter().chain(&sac.critics[0].net.params).map(|v| v.to_bits()).collect::<Vec<u32>>()
+        let stats: Vec<UpdateStats> = (0..3).map(|_| sac.update(&batch).expect("fits")).collect();
+        let params: Vec<f32> = [&sac.actor.net.params, &sac.critics[0].net.params, &sac.critics[1].net.params, &sac.targets[1].params].into_iter().flatten().copied().collect();
+        (params, stats, sac.log_alpha)
     };
-    let two = run(2);
-    assert_eq!(two, run(2), "the same thread count replays bit for bit");
-    assert_eq!(run(1), run(1));
+    let bits = |p: &[f32]| p.iter().map(|v| v.to_bits()).collect::<Vec<u32>>();
+    let (one, two, three) = (run(1), run(2), run(3));
+    assert_eq!(bits(&two.0), bits(&run(2).0), "the same thread count replays bit for bit");
+    assert_eq!(bits(&one.0), bits(&run(1).0));
+    // Shards give the batch's gradients up to the order of float additions: after three Adam steps of
+    // 3e-4 the parameters agree far below one step, and so do the losses.
+    for (k, other) in [(2, &two), (3, &three)] {
+        let worst = one.0.iter().zip(&other.0).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst < 1e-5, "{k} threads: parameters differ by up to {worst}");
+        assert_ne!(bits(&one.0), bits(&other.0), "{k} threads: the sharded path ran");
+        for (s1, sk) in one.1.iter().zip(&other.1) {
+            for (x, y) in [(s1.critic_loss, sk.critic_loss), (s1.actor_loss, sk.actor_loss), (s1.q_mean, sk.q_mean), (s1.log_pi_mean, sk.log_pi_mean)] {
+                assert!((x - y).abs() <= 1e-5 * (1.0 + x.abs()), "{k} threads: {x} vs {y}");
+            }
+        }
+        assert!((one.2 - other.2).abs() < 1e-6);
+    }
 }
