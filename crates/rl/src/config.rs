@@ -68,10 +68,12 @@ pub struct SacConfig {
     /// Run the two critics' forward/backward passes on two threads (`std::thread::scope`). Results are
     /// bit-identical to the sequential path; worth it only when a second core is free. Default false.
     pub parallel_critics: bool,
-    /// Threads of every GEMM of a gradient update (faer's parallel kernel). A fixed count replays bit for bit,
-    /// but 2 gives other bits than 1 (the products are summed in other blocks). About 1.4x the updates/s of 1
-    /// on a free 2-core machine (`benchmarks/RESULTS.md`); slower when another run holds the second core.
-    /// Default 1, with which the shipped policies were trained.
+    /// Threads of a gradient update: K > 1 splits the batch into K shards computed side by side and sums
+    /// their gradients (data parallelism; `sac/shards.rs`). The same math as one thread up to the order of
+    /// float additions, so a fixed count replays bit for bit but K gives other bits than 1. 1.7-1.9x the
+    /// updates/s of 1 on a free 2-core machine (`benchmarks/RESULTS.md`); the helper threads spin between
+    /// phases, so leave it at 1 when other runs share the cores. Default 1, with which the shipped policies
+    /// were trained.
     pub threads: usize,
     /// Entropy temperature mode. Default automatic (see [`EntropyCoef::default`]).
     pub entropy: EntropyCoef,
