@@ -129,3 +129,37 @@ fn the_end_to_end_recipes_are_one_staged_stage_and_other_chains_declared_end_to_
         assert!(err.contains(needle), "'{needle}' not in: {err}");
     }
 }
+
+/// Every shipped paper-protocol stage was trained with what its recipe now resolves to: the learner,
+/// training and env settings in `policies/<task>/paper/<stage>/config.toml` equal the recipe's plan for
+/// that stage, so `train --recipe paper` reproduces the shipped policies (a recipe edit that changes a
+/// shipped stage's settings fails here). The assisted policies were assembled from earlier runs and are
+/// documented as not reproduced by their recipe.
+#[test]
+fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut checked = 0;
+    for task in TaskKind::ALL {
+        for name in ["paper"] {
+            let dir = root.join("policies").join(task.name()).join(name);
+            if !dir.is_dir() {
+                continue;
+            }
+            let recipe = Recipe::load(&root.join("recipes").join(task.name()).join(format!("{name}.toml"))).expect("shipped recipe loads");
+            for (i, stage) in recipe.stages().iter().enumerate() {
+                let path = dir.join(&stage.name).join("config.toml");
+                if !path.exists() {
+                    continue;
+                }
+                let shipped = skillchain_pipeline::config::RunConfig::load(&path).expect("shipped stage config loads");
+                let plan = &recipe.plans[i].cfg;
+                let what = format!("{task} {name} {}", stage.name);
+                assert_eq!(plan.training, shipped.training, "{what}: [training]");
+                assert_eq!(plan.sac, shipped.sac, "{what}: [sac]");
+                assert_eq!(plan.env, shipped.env, "{what}: [env]");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 9, "only {checked} shipped stages found");
+}
