@@ -6,7 +6,7 @@ use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
-pub use crate::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn};
+pub use crate::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn, MotionGains};
 
 /// How one stage ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -57,7 +57,7 @@ fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, t0: usize, 
 /// The put's lowering: the grip site goes `lower_distance` straight down over `lower_steps`
 /// (`follow_line`); `Some(steps run)` if the physics diverged.
 fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
-    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+    follow_line(env, [0.0, 0.0, -s.lower_distance], s.lower_steps, MotionGains { kp: s.lower_kp, kd: s.lower_kd, gripper: 1.0 }, t0, hook)
 }
 
 /// The put's centring: over `centre_steps` the hand moves horizontally by the held object's offset from
@@ -65,12 +65,23 @@ fn lower(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
 /// it; `Some(steps run)` if the physics diverged.
 fn centre(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let Some((object, target)) = placed_object(&env.quantities()) else { return Ok(None) };
-    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+    follow_line(env, [target[0] - object.pos[0], target[1] - object.pos[1], 0.0], s.centre_steps, MotionGains { kp: s.lower_kp, kd: s.lower_kd, gripper: 1.0 }, t0, hook)
+}
+
+/// Gains of the joint impedance a scripted motion is tracked with, and the gripper command held meanwhile.
+#[derive(Debug, Clone, Copy)]
+pub struct MotionGains {
+    /// Stiffness, N·m/rad.
+    pub kp: f64,
+    /// Damping, N·m·s/rad.
+    pub kd: f64,
+    /// Gripper command in [-1, 1] (-1 open, 1 closed).
+    pub gripper: f64,
 }
 
 /// The grip site follows the straight line from where it is to `delta` away at a constant rate over
 /// `steps`, orientation kept (`follow_path`); `Some(steps run)` if the physics diverged.
-fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, gains: MotionGains, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (start, orientation) = (env.sim().grip_pos(), env.sim().grip_mat());
     follow_path(env, steps, gains, t0, hook, &|k| {
         let f = k as f64 / steps as f64;
@@ -80,9 +91,9 @@ fn follow_line(env: &mut TaskEnv, delta: [f64; 3], steps: usize, gains: (f64, f6
 
 /// The grip site follows the pose path `goal(k)` (position, orientation) for k = 1..=steps, one control
 /// step each; each step's joint target is one damped least-squares IK step from the current pose to the
-/// path's, tracked by the joint impedance `(kp, kd)` evaluated every substep with the given gripper
+/// path's, tracked by the joint impedance of `gains` evaluated every substep with its gripper
 /// command; `Some(steps run)` if the physics diverged.
-fn follow_path(env: &mut TaskEnv, steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize), goal: &dyn Fn(usize) -> ([f64; 3], [f64; 9])) -> Result<Option<usize>, SimError> {
+fn follow_path(env: &mut TaskEnv, steps: usize, gains: MotionGains, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize), goal: &dyn Fn(usize) -> ([f64; 3], [f64; 9])) -> Result<Option<usize>, SimError> {
     for t in 0..steps {
         let (goal_pos, goal_mat) = goal(t + 1);
         let (p, rot) = (env.sim().grip_pos(), ik::rotation_error(&goal_mat, &env.sim().grip_mat()));
@@ -96,9 +107,9 @@ fn follow_path(env: &mut TaskEnv, steps: usize, gains: (f64, f64, f64), t0: usiz
 }
 
 /// One control step towards the grip-site `twist` (linear m, rotation vector rad): a damped least-squares
-/// IK step gives the joint target, which the joint impedance `(kp, kd)` tracks every substep with the
+/// IK step gives the joint target, which the joint impedance (`MotionGains`) tracks every substep with the
 /// given gripper command; false if the physics diverged.
-fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], (kp, kd, gripper): (f64, f64, f64)) -> Result<bool, SimError> {
+fn track_twist(env: &mut TaskEnv, twist: &[f64; 6], MotionGains { kp, kd, gripper }: MotionGains) -> Result<bool, SimError> {
     let (q, dq) = (env.sim().arm_q(), ik::dls_step(&env.sim().grip_jacobian(), twist, ik::DAMPING));
     match env.step_impedance(JointImpedance { target: std::array::from_fn(|i| q[i] + dq[i]), kp, kd }, gripper) {
         Ok(()) => Ok(true),
@@ -125,7 +136,7 @@ fn level(env: &mut TaskEnv, s: &PutSkill, t0: usize, hook: &mut dyn FnMut(&mut T
         return hold(env, 1.0, still_arm(env, s), s.level_steps, t0, hook);
     }
     let turn = HandTurn { axis: [axis[0] / norm, axis[1] / norm, 0.0], angle: tilt, pivot: object.pos };
-    turn_hand(env, &turn, s.level_steps, (s.lower_kp, s.lower_kd, 1.0), t0, hook)
+    turn_hand(env, &turn, s.level_steps, MotionGains { kp: s.lower_kp, kd: s.lower_kd, gripper: 1.0 }, t0, hook)
 }
 
 /// How a put holds the arm still: joint PD to its current pose (`hold_kp`/`hold_kd`), or zero torque when
@@ -144,7 +155,7 @@ pub struct HandTurn {
 
 /// The hand turns at a constant rate over `steps` by `turn` (`follow_path`); `Some(steps run)` if the
 /// physics diverged.
-pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: (f64, f64, f64), t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+pub fn turn_hand(env: &mut TaskEnv, turn: &HandTurn, steps: usize, gains: MotionGains, t0: usize, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let (hand_pos, hand_mat, centre) = (env.sim().grip_pos(), env.sim().grip_mat(), turn.pivot);
     let arm: [f64; 3] = std::array::from_fn(|i| hand_pos[i] - centre[i]);
     follow_path(env, steps, gains, t0, hook, &|k| {
@@ -188,7 +199,7 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     if s.centre_steps > 0 {
         let (point, p) = (grasp_point(&env.quantities()), env.sim().grip_pos());
         let delta = [point[0] - p[0], point[1] - p[1], point[2] - p[2]];
-        if let Some(steps) = follow_line(env, delta, s.centre_steps, (s.centre_kp, s.centre_kd, -1.0), s.settle_steps, hook)? {
+        if let Some(steps) = follow_line(env, delta, s.centre_steps, MotionGains { kp: s.centre_kp, kd: s.centre_kd, gripper: -1.0 }, s.settle_steps, hook)? {
             return unstable(steps);
         }
     }
@@ -198,7 +209,7 @@ pub fn run_grasp(env: &mut TaskEnv, s: &GraspSkill, hook: &mut dyn FnMut(&mut Ta
     }
     let lifting = closing + s.close_steps;
     if s.lift_steps > 0 {
-        if let Some(steps) = follow_line(env, [0.0, 0.0, s.lift_distance], s.lift_steps, (s.centre_kp, s.centre_kd, 1.0), lifting, hook)? {
+        if let Some(steps) = follow_line(env, [0.0, 0.0, s.lift_distance], s.lift_steps, MotionGains { kp: s.centre_kp, kd: s.centre_kd, gripper: 1.0 }, lifting, hook)? {
             return unstable(steps);
         }
     }
@@ -270,7 +281,7 @@ pub fn run_orient(env: &mut TaskEnv, s: &OrientSkill, hook: &mut dyn FnMut(&mut 
     };
     let angle = wrist_safe_turn(env, angle, s.joint_margin);
     let turn = HandTurn { axis: [0.0, 0.0, 1.0], angle, pivot: env.sim().grip_pos() };
-    let unstable = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
+    let unstable = turn_hand(env, &turn, s.steps, MotionGains { kp: s.kp, kd: s.kd, gripper: -1.0 }, 0, hook)?;
     Ok(motion_outcome(unstable, s.steps))
 }
 
@@ -297,7 +308,7 @@ pub fn run_realign(env: &mut TaskEnv, s: &RealignSkill, hook: &mut dyn FnMut(&mu
     if aligned(env)? {
         return Ok(StageOutcome { success: true, steps: 0, unstable: false });
     }
-    if let Some(steps) = move_joints(env, env.home_qpos(), s.home_steps, (s.kp, s.kd, -1.0), hook)? {
+    if let Some(steps) = move_joints(env, env.home_qpos(), s.home_steps, MotionGains { kp: s.kp, kd: s.kd, gripper: -1.0 }, hook)? {
         return Ok(StageOutcome { success: false, steps, unstable: true });
     }
     let q = env.quantities();
@@ -308,15 +319,15 @@ pub fn run_realign(env: &mut TaskEnv, s: &RealignSkill, hook: &mut dyn FnMut(&mu
     let goal: [f64; 9] = std::array::from_fn(|k| if k % 3 == 0 { tool[k] } else { -tool[k] });
     let (axis, angle) = math::mat_to_axis_angle(&math::mat_mul(&goal, &math::transpose(&env.sim().grip_mat())));
     let turn = HandTurn { axis, angle, pivot: env.sim().grip_pos() };
-    if let Some(steps) = turn_hand(env, &turn, s.steps, (s.kp, s.kd, -1.0), s.home_steps, hook)? {
+    if let Some(steps) = turn_hand(env, &turn, s.steps, MotionGains { kp: s.kp, kd: s.kd, gripper: -1.0 }, s.home_steps, hook)? {
         return Ok(StageOutcome { success: false, steps, unstable: true });
     }
     Ok(StageOutcome { success: aligned(env)?, steps: s.home_steps + s.steps, unstable: false })
 }
 
 /// The arm moves in joint space from where it is to `target` at a constant rate over `steps`, tracked by
-/// the joint impedance `(kp, kd)` with the given gripper command; `Some(steps run)` if the physics diverged.
-fn move_joints(env: &mut TaskEnv, target: [f64; GRIPPER], steps: usize, (kp, kd, gripper): (f64, f64, f64), hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
+/// the joint impedance (`MotionGains`) with its gripper command; `Some(steps run)` if the physics diverged.
+fn move_joints(env: &mut TaskEnv, target: [f64; GRIPPER], steps: usize, MotionGains { kp, kd, gripper }: MotionGains, hook: &mut dyn FnMut(&mut TaskEnv, usize)) -> Result<Option<usize>, SimError> {
     let start = env.sim().arm_q();
     for t in 0..steps {
         let f = (t + 1) as f64 / steps as f64;
@@ -339,7 +350,7 @@ pub fn run_recentre(env: &mut TaskEnv, s: &RecentreSkill, hook: &mut dyn FnMut(&
     let goal = reach_point(s.target, &s.offset, &env.quantities()).ok_or_else(|| SimError::MissingName { kind: "recentre target", name: format!("{:?}", s.target) })?;
     let p = env.sim().grip_pos();
     let delta = [goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]];
-    let unstable = follow_line(env, delta, s.steps, (s.kp, s.kd, -1.0), 0, hook)?;
+    let unstable = follow_line(env, delta, s.steps, MotionGains { kp: s.kp, kd: s.kd, gripper: -1.0 }, 0, hook)?;
     Ok(motion_outcome(unstable, s.steps))
 }
 

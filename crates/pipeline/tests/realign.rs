@@ -1,6 +1,6 @@
 //! The scripted realign: a hand that misses the align criterion (Eq. 18) turns rigidly about the grip site
 //! until it points down with its yaw on the nut's; an aligned hand is left alone.
-use skillchain_pipeline::rollout::{run_realign, turn_hand, HandTurn};
+use skillchain_pipeline::rollout::{run_realign, turn_hand, HandTurn, MotionGains};
 use skillchain_tasks::skills::{align_errors_sq, RealignSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
@@ -10,7 +10,7 @@ fn misaligned(seed: u64, axis: [f64; 3], angle: f64) -> TaskEnv {
     let mut env = TaskEnv::new(TaskKind::NutRound, EnvConfig::default()).unwrap();
     env.reset(seed);
     let turn = HandTurn { axis, angle, pivot: env.sim().grip_pos() };
-    assert!(turn_hand(&mut env, &turn, 30, (1000.0, 40.0, -1.0), 0, &mut |_, _| {}).unwrap().is_none());
+    assert!(turn_hand(&mut env, &turn, 30, MotionGains { kp: 1000.0, kd: 40.0, gripper: -1.0 }, 0, &mut |_, _| {}).unwrap().is_none());
     env
 }
 
