@@ -172,6 +172,25 @@ fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
 }
 
 #[test]
+fn a_selection_that_never_succeeds_ships_the_last_actor() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A success box no state reaches: every evaluation scores 0, so no evaluation says which actor is
+    // better, and the last one ships (a tie would otherwise keep the first, barely trained one).
+    let select = "terminate_on_success = false\nselect_every_episodes = 2\nselect_episodes = 3";
+    let config = TINY.replace("early_stop_window = 50", select).replace("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [1e-12, 1e-12, 1e-12]");
+    let path = tmp.path().join("never.toml");
+    std::fs::write(&path, config).unwrap();
+    let run_dir = tmp.path().join("run");
+    train(&path.to_string_lossy(), &run_dir, "6", false);
+    let read = |f: &str| std::fs::read(run_dir.join("reach").join(f)).unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&read("summary.json")).unwrap();
+    assert!(summary.get("selected").is_none(), "{summary}");
+    let selection: serde_json::Value = serde_json::from_slice(&read("selection.json")).unwrap();
+    assert_eq!(selection["success_rate"], 0.0, "the evaluations ran");
+    assert!(read("policy.safetensors") != read("best_policy.safetensors"), "the first evaluated actor is not shipped");
+}
+
+#[test]
 fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
     let tmp = tempfile::tempdir().unwrap();
     // Every state is in the reach's success box, so each held-out reach hands over at once, with the open
@@ -184,8 +203,9 @@ fn selection_scope_scripted_scores_the_grasp_after_the_hand_over() {
         std::fs::write(&path, config).unwrap();
         let run_dir = tmp.path().join(format!("run_{scope}"));
         train(&path.to_string_lossy(), &run_dir, "2", false);
-        let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run_dir.join("reach/summary.json")).unwrap()).unwrap();
-        summary["selected"]["success_rate"].as_f64().unwrap()
+        // selection.json holds the best evaluation (summary.json names it only when it ships, rate > 0).
+        let selection: serde_json::Value = serde_json::from_slice(&std::fs::read(run_dir.join("reach/selection.json")).unwrap()).unwrap();
+        selection["success_rate"].as_f64().unwrap()
     };
     assert_eq!(rate_with("stage"), 1.0);
     assert_eq!(rate_with("scripted"), 0.0);

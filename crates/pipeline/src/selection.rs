@@ -122,13 +122,21 @@ impl Selection {
         Ok(rate)
     }
 
-    /// Makes the selected actor the stage's policy, keeping the last one as `final_policy.safetensors`.
+    /// The selection that ships: the best one, if any held-out episode ever succeeded. A selection that
+    /// scored 0 every time says nothing about which actor is better (its tie would keep the first, barely
+    /// trained one), so then the last actor ships.
+    pub fn shipped(&self) -> Option<SelectionRecord> {
+        self.best.filter(|b| b.success_rate > 0.0)
+    }
+
+    /// Makes the selected actor the stage's policy (see [`Selection::shipped`]), keeping the last one as
+    /// `final_policy.safetensors`.
     ///
     /// # Errors
     /// File-system failures.
     pub fn finish(&self, dir: &Path) -> Result<(), TrainStageError> {
         let (best, policy) = (dir.join(BEST_POLICY_FILE), dir.join(POLICY_FILE));
-        if !best.exists() {
+        if !best.exists() || self.shipped().is_none() {
             return Ok(());
         }
         let io = |e| crate::store::StoreError::Io { path: dir.to_path_buf(), source: e };

@@ -70,7 +70,8 @@ pub struct StageSummary {
     pub start_pool_size: usize,
     pub start_pool_attempts: usize,
     pub unstable_episodes: u64,
-    /// The actor shipped when `training.select_every_episodes` is on (absent otherwise).
+    /// The actor shipped when `training.select_every_episodes` is on and a selection succeeded at least once
+    /// (absent otherwise: the last actor ships).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub selected: Option<crate::selection::SelectionRecord>,
     /// The trained actor this stage started from (`train --warm-start`; absent otherwise).
@@ -253,7 +254,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         start_pool_size: pool_size,
         start_pool_attempts: pool_attempts,
         unstable_episodes: senv.unstable_episodes,
-        selected: selection.and_then(|s| s.best),
+        selected: selection.and_then(|s| s.shipped()),
         warm_start: std::fs::read(dir.join(WARM_START_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok()),
         checkpoint_s,
     };
