@@ -14,9 +14,9 @@ use std::sync::Arc;
 /// One shard: its rows of the batch and noise, its workspace, its gradients.
 #[derive(Debug, Clone)]
 pub(crate) struct Shard {
-    batch: Batch,
-    work: Workspace,
-    actor: Vec<f32>,
+    pub(crate) batch: Batch,
+    pub(crate) work: Workspace,
+    pub(crate) actor: Vec<f32>,
     critics: [Vec<f32>; 2],
     /// The last phase's (loss, mean) share.
     out: (f32, f32),
@@ -41,6 +41,12 @@ impl Shard {
             critics: [vec![0.0; critic.n_params()], vec![0.0; critic.n_params()]],
             out: (0.0, 0.0),
         }
+    }
+
+    /// Both critics' gradients of this shard, one after the other (tests).
+    #[cfg(test)]
+    pub(crate) fn critic_grads(&self) -> Vec<f32> {
+        self.critics.iter().flatten().copied().collect()
     }
 
     /// Copies rows `start..start + rows` of `batch` and of the update's noise into the shard.

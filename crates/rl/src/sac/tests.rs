@@ -279,3 +279,65 @@ fn sharded_updates_replay_bit_for_bit_and_match_one_thread() {
         assert!((one.2 - other.2).abs() < 1e-6);
     }
 }
+
+#[test]
+fn sharded_gradients_equal_the_whole_batch_gradients() {
+    let (obs, act, n) = (12, 3, 64);
+    let mut rng = crate::rng::stream(5, crate::rng::Stream::Sample);
+    let mut batch = crate::buffer::Batch::new(n, obs, act);
+    for v in batch.obs.iter_mut().chain(batch.next_obs.iter_mut()).chain(batch.action.iter_mut()).chain(batch.reward.iter_mut()) {
+        *v = rand::Rng::gen_range(&mut rng, -1.0..1.0);
+    }
+    batch.terminated[3] = 1.0;
+    let grads = |threads: usize| {
+        let cfg = SacConfig { hidden: vec![16, 16], batch: n, buffer_size: n, threads, ..SacConfig::default() };
+        let mut sac = Sac::new(obs, act, &cfg, 9).expect("valid");
+        sac.update(&batch).expect("fits"); // move off the initial parameters
+        draw_noise(&mut sac);
+        let alpha = 0.3;
+        let (closs, _) = if threads == 1 {
+            sac.critic_target(&batch, alpha);
+            sac.critic_grads(&batch)
+        } else {
+            sac.load_shards(&batch);
+            sac.sharded_critic_grads(alpha)
+        };
+        let critic: Vec<f32> = if threads == 1 {
+            sac.critics.iter().flat_map(|c| c.grads.clone()).collect()
+        } else {
+            // The sharded path sums the shards' critic gradients in its step phase: sum them here.
+            let mut g: Vec<f32> = vec![0.0; sac.critics[0].grads.len() * 2];
+            for s in &sac.shards {
+                for (i, x) in s.critic_grads().iter().enumerate() {
+                    g[i] += x;
+                }
+            }
+            g
+        };
+        // The actor gradient on the same critics (no critic step in between here).
+        let (aloss, _) = if threads == 1 {
+            let out = sac.actor_grads(&batch, alpha);
+            out
+        } else {
+            let (nets, _, grads, _, shards) = sac.split();
+            let inv_n = 1.0 / n as f32;
+            let parts: Vec<(f32, f32)> = shards.iter_mut().map(|s| losses::actor_grads(&nets, &mut s.work, &s.batch, &mut s.actor, alpha, inv_n)).collect();
+            let k = grads.len();
+            for i in 0..k {
+                grads[i] = shards.iter().map(|s| s.actor[i]).sum();
+            }
+            parts.iter().fold((0.0, 0.0), |(l, p), &(a, b)| (l + a, p + b))
+        };
+        (closs, critic, aloss, sac.actor.grads.clone())
+    };
+    let (one, two) = (grads(1), grads(2));
+    let close = |a: &[f32], b: &[f32], what: &str| {
+        let scale = a.iter().map(|x| x.abs()).fold(0.0f32, f32::max);
+        let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+        assert!(scale > 0.0 && worst <= 1e-5 * scale, "{what}: worst {worst} of scale {scale}");
+    };
+    assert!((one.0 - two.0).abs() <= 1e-5 * one.0.abs());
+    close(&one.1, &two.1, "critic gradients");
+    assert!((one.2 - two.2).abs() <= 1e-5 * (1.0 + one.2.abs()));
+    close(&one.3, &two.3, "actor gradients");
+}
