@@ -1,4 +1,4 @@
-//! Thin row-major wrapper over faer's GEMM (sequential, or on `sac.threads` threads).
+//! Thin row-major wrapper over faer's GEMM (sequential, or on `bench sac --gemm-threads` threads).
 //!
 //! All matrices in this crate are row-major `rows × cols` slices; transposes are free stride views.
 
@@ -33,7 +33,7 @@ thread_local! {
     static GEMM_THREADS: std::cell::Cell<usize> = const { std::cell::Cell::new(1) };
 }
 
-/// Sets the threads that the GEMMs called from the current thread use (`sac.threads`). faer splits a
+/// Sets the threads that the GEMMs called from the current thread use (`bench sac --gemm-threads`). faer splits a
 /// product into the same disjoint output blocks for a given thread count, so a fixed count gives the same
 /// bits on every run (but not the bits of another count).
 pub fn set_gemm_threads(n: usize) {

@@ -55,7 +55,7 @@ pub struct TrainArgs {
     /// Timed training steps.
     #[arg(long, default_value_t = 1000, value_parser = at_least_one)]
     steps: usize,
-    /// GEMM threads of the updates (`sac.threads`).
+    /// Threads of each update: the batch split into that many shards (`sac.threads`).
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     threads: usize,
     /// Recipe whose shipped policies hand over the stage's start states (policies/<task>/<recipe>).
