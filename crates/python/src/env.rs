@@ -21,6 +21,9 @@ pub fn info<'py>(py: Python<'py>, end: &StepEnd) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
+/// What one step returns to Python: `(obs, reward, terminated, truncated, info)`.
+type SingleStep<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, Bound<'py, PyDict>);
+
 #[pymethods]
 impl Env {
     #[new]
@@ -75,7 +78,7 @@ impl Env {
     }
 
     /// Applies an action (float32, 8 entries); returns `(obs, reward, terminated, truncated, info)`.
-    fn step<'py>(&mut self, py: Python<'py>, action: PyReadonlyArray1<'py, f32>) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, bool, bool, Bound<'py, PyDict>)> {
+    fn step<'py>(&mut self, py: Python<'py>, action: PyReadonlyArray1<'py, f32>) -> PyResult<SingleStep<'py>> {
         let action = action.as_slice().map_err(|_| PyValueError::new_err("action must be a contiguous 1-D float32 array"))?;
         let core = &mut self.core;
         let end = py.allow_threads(|| core.step(action)).map_err(PyValueError::new_err)?;

@@ -168,7 +168,7 @@ mod tests {
     fn push_marked(b: &mut ReplayBuffer, n: u64) {
         for _ in 0..n {
             let g = b.pushed as f32;
-            b.push(&[g, g + 0.5], &[-g], g * 2.0, &[g + 1.0, g + 1.5], b.pushed % 3 == 0);
+            b.push(&[g, g + 0.5], &[-g], g * 2.0, &[g + 1.0, g + 1.5], b.pushed.is_multiple_of(3));
         }
     }
 

@@ -316,15 +316,13 @@ fn sharded_gradients_equal_the_whole_batch_gradients() {
         };
         // The actor gradient on the same critics (no critic step in between here).
         let (aloss, _) = if threads == 1 {
-            let out = sac.actor_grads(&batch, alpha);
-            out
+            sac.actor_grads(&batch, alpha)
         } else {
             let (nets, _, grads, _, shards) = sac.split();
             let inv_n = 1.0 / n as f32;
             let parts: Vec<(f32, f32)> = shards.iter_mut().map(|s| losses::actor_grads(&nets, &mut s.work, &s.batch, &mut s.actor, alpha, inv_n)).collect();
-            let k = grads.len();
-            for i in 0..k {
-                grads[i] = shards.iter().map(|s| s.actor[i]).sum();
+            for (i, g) in grads.iter_mut().enumerate() {
+                *g = shards.iter().map(|s| s.actor[i]).sum();
             }
             parts.iter().fold((0.0, 0.0), |(l, p), &(a, b)| (l + a, p + b))
         };
