@@ -23,7 +23,7 @@ pub const RUN_FILE: &str = "run.json";
 /// Errors of the run/policy store.
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
-    #[error("no trained policy for stage '{stage}' at {path} (train it with `skillchain train {task} --stage {stage}`)")]
+    #[error("no trained policy for stage '{stage}' at {path} (train it with `skillchain train {task} --recipe <recipe> --out DIR`, then pass `--policies DIR`)")]
     MissingPolicy { task: String, stage: String, path: PathBuf },
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
