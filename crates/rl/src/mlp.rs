@@ -250,9 +250,14 @@ impl Mlp {
 
     /// Polyak averaging toward `source`: θ ← τ·θ_source + (1 − τ)·θ.
     pub fn polyak_from(&mut self, source: &Mlp, tau: f32) {
-        for (t, &s) in self.params.iter_mut().zip(&source.params) {
-            *t = tau * s + (1.0 - tau) * *t;
-        }
+        polyak(&mut self.params, &source.params, tau);
+    }
+}
+
+/// Polyak averaging of a parameter range: θ ← τ·θ_source + (1 − τ)·θ.
+pub(crate) fn polyak(target: &mut [f32], source: &[f32], tau: f32) {
+    for (t, &s) in target.iter_mut().zip(source) {
+        *t = tau * s + (1.0 - tau) * *t;
     }
 }
 

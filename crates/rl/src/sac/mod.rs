@@ -164,6 +164,7 @@ impl Sac {
         let c1 = Mlp::new(critic_shape.clone(), &mut init);
         let targets = [c0.clone(), c1.clone()];
         let critic_hp = adam_params(cfg, cfg.critic_lr);
+        let shard_rows = shards::Shard::split_batch(cfg.batch, cfg.threads);
         let (log_alpha, alpha_adam, target_entropy) = match cfg.entropy {
             EntropyCoef::Fixed { alpha } => ((alpha as f32).ln(), None, 0.0),
             EntropyCoef::Auto { initial_alpha, target_entropy, lr } => (
@@ -189,8 +190,8 @@ impl Sac {
             updates: 0,
             last_stats: UpdateStats::default(),
             work: Workspace::new(obs_dim, act_dim, cfg.batch, &actor_shape, &critic_shape),
-            shards: shards::Shard::split_batch(cfg.batch, cfg.threads).into_iter().map(|rows| shards::Shard::new(obs_dim, act_dim, rows, &actor_shape, &critic_shape)).collect(),
-            lanes: std::sync::Arc::new(crate::lanes::Lanes::new(shards::Shard::split_batch(cfg.batch, cfg.threads).len())),
+            lanes: std::sync::Arc::new(crate::lanes::Lanes::new(shard_rows.len())),
+            shards: shard_rows.into_iter().map(|rows| shards::Shard::new(obs_dim, act_dim, rows, &actor_shape, &critic_shape)).collect(),
         })
     }
 

@@ -1,14 +1,15 @@
 //! Data-parallel updates (`sac.threads` = K > 1): the batch's rows split into K contiguous shards, each
 //! shard's critic target, critic gradients and actor gradients computed on its own lane (`crate::lanes`)
 //! with its own workspace; then the shards' gradients summed in shard order and the Adam steps and
-//! Polyak moves taken range by range on the lanes. Each shard weighs its rows by 1 / (whole batch), so the sum is the batch's gradient; only the
-//! order of float additions differs from one thread, so a fixed K replays bit for bit and K = 1 keeps
-//! the single-thread results exactly. The noise is drawn for the whole batch first, as with one thread.
+//! Polyak moves taken range by range on the lanes. Each shard weighs its rows by 1 / (whole batch), so
+//! the sum is the batch's gradient; only the order of float additions differs from one thread, so a
+//! fixed K replays bit for bit and K = 1 keeps the single-thread results exactly. The noise is drawn for
+//! the whole batch first, as with one thread.
 use super::losses;
 use super::{Sac, Trainable, Workspace};
 use crate::adam::AdamStep;
 use crate::buffer::Batch;
-use crate::mlp::{Mlp, MlpShape};
+use crate::mlp::{polyak, Mlp, MlpShape};
 use std::sync::Arc;
 
 /// One shard: its rows of the batch and noise, its workspace, its gradients.
@@ -92,9 +93,7 @@ impl StepRange<'_> {
         sum_into(self.grads, &self.parts);
         self.step.apply(self.params, self.grads, self.m, self.v);
         if let Some(target) = self.target.as_deref_mut() {
-            for (t, &p) in target.iter_mut().zip(self.params.iter()) {
-                *t = self.tau * p + (1.0 - self.tau) * *t;
-            }
+            polyak(target, self.params, self.tau);
         }
     }
 }
