@@ -7,7 +7,7 @@ use skillchain_pipeline::rollout::{run_learned, run_put, StageLimits};
 use skillchain_pipeline::store::{load_policies, stage_dir};
 use skillchain_rl::{Policy, Trainer};
 use skillchain_tasks::quantities::Objects;
-use skillchain_tasks::skills::{symmetric_angle, PutSkill, Skill};
+use skillchain_tasks::skills::{symmetric_angle, LearnedSkill, PutSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -19,7 +19,7 @@ static SEATED: std::sync::Mutex<Vec<(&str, usize)>> = std::sync::Mutex::new(Vec:
 /// From the assembly's end state, runs the put as configured and in variants, and prints where the nut
 /// ended relative to its peg; `counted` (the assembly succeeded) adds the outcomes to the tallies.
 fn try_puts(env: &mut TaskEnv, put: &Skill, e: u64, counted: bool) {
-    let Skill::Put(base) = put else { panic!("put stage") };
+    let Skill::Scripted(ScriptedSkill::Put(base)) = put else { panic!("put stage") };
     let before = env.snapshot();
     let pivot = {
         let q = env.quantities();
@@ -85,7 +85,7 @@ fn main() {
     } else {
         Policy::load(&stage_dir(&dir, "assemble").join("policy.safetensors"), 0).unwrap()
     };
-    let Skill::Assemble(s) = &stages[k].skill else { panic!("assemble stage") };
+    let Skill::Learned(LearnedSkill::Assemble(s)) = &stages[k].skill else { panic!("assemble stage") };
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     let limits = StageLimits::of(&cfg.training);
     let (mut reached, mut ok) = (0, 0);

@@ -2,7 +2,7 @@
 //! often it seats / stays stacked, by drop height and xy offset.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_drop -- <nut-square|nut-round|stack> [yaw]
 //! [tilt] (`yaw`: largest nut yaw off a multiple of pi/2, rad, or `any`; `tilt`: nut tilt about its x axis, rad)
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 

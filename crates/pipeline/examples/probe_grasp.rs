@@ -3,7 +3,7 @@
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_grasp -- <run-dir> <task> <episodes>
 use skillchain_pipeline::rollout::{run_learned, run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;
-use skillchain_tasks::skills::{GraspSkill, Skill};
+use skillchain_tasks::skills::{GraspSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -15,7 +15,7 @@ fn main() {
     let (cfg, k) = common::load_run(&dir, task, "grasp");
     let stages = cfg.chains.of(task);
     let mut policies = load_policies(&dir, task, stages, k + 2, 0).unwrap();
-    let Skill::Grasp(base) = &stages[k].skill else { panic!("grasp stage") };
+    let Skill::Scripted(ScriptedSkill::Grasp(base)) = &stages[k].skill else { panic!("grasp stage") };
     let lifted = |centre_steps, lift_steps, lift_distance| GraspSkill { centre_steps, centre_kp: 1000.0, centre_kd: 40.0, lift_steps, lift_distance, ..base.clone() };
     let variants = [
         ("as configured", base.clone()),
@@ -38,7 +38,7 @@ fn main() {
         let before = env.snapshot();
         for (v, (_, g)) in variants.iter().enumerate() {
             env.restore(&before).unwrap();
-            let stage = skillchain_tasks::chains::StageConfig { skill: Skill::Grasp(g.clone()), ..stages[k].clone() };
+            let stage = skillchain_tasks::chains::StageConfig { skill: Skill::Scripted(ScriptedSkill::Grasp(g.clone())), ..stages[k].clone() };
             let grasp = run_stage(&mut env, &stage, None, limits, &mut |_, _| {}).unwrap();
             if !grasp.success {
                 continue;

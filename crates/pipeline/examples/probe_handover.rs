@@ -5,7 +5,7 @@
 use skillchain_pipeline::config::RunConfig;
 use skillchain_pipeline::rollout::{run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;
-use skillchain_tasks::skills::{reach_point, Skill};
+use skillchain_tasks::skills::{reach_point, LearnedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -33,7 +33,7 @@ fn main() {
             let out = run_stage(&mut env, stage, policies[i].as_mut(), limits, &mut |_, _| {}).unwrap();
             if i == k && out.success {
                 speed = Some(grip_speed(&env));
-                if let Skill::Reach(r) = &stage.skill {
+                if let Skill::Learned(LearnedSkill::Reach(r)) = &stage.skill {
                     let q = env.quantities();
                     let t = reach_point(r.target, &r.offset, &q).unwrap();
                     err = Some([0, 1, 2].map(|a| ((q.ee.pos[a] - t[a]) * 1000.0).round()));

@@ -5,7 +5,7 @@
 use skillchain_pipeline::rollout::{run_chain, run_grasp, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;
-use skillchain_tasks::skills::Skill;
+use skillchain_tasks::skills::{ScriptedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -49,7 +49,7 @@ fn main() {
             if Some(failed) == grasp {
                 env.reset(9000 + e);
                 run_chain(&mut env, stages, &mut policies, failed, limits, &mut |_, _, _| {}).unwrap();
-                let Skill::Grasp(g) = &stages[failed].skill else { unreachable!("grasp stage") };
+                let Skill::Scripted(ScriptedSkill::Grasp(g)) = &stages[failed].skill else { unreachable!("grasp stage") };
                 show_failed_grasp(&mut env, g, e);
             }
         }

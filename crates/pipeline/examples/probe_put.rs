@@ -5,7 +5,7 @@
 use skillchain_pipeline::rollout::{run_put, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;
-use skillchain_tasks::skills::{PutSkill, Skill};
+use skillchain_tasks::skills::{PutSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -52,7 +52,7 @@ fn main() {
     let task = TaskKind::Stack;
     let (cfg, put) = common::load_run(&dir, task, "put");
     let stages = cfg.chains.of(task);
-    let Skill::Put(base) = &stages[put].skill else { panic!("put stage") };
+    let Skill::Scripted(ScriptedSkill::Put(base)) = &stages[put].skill else { panic!("put stage") };
     let mut policies = load_policies(&dir, task, stages, stages.len(), 0).unwrap();
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     let limits = StageLimits::of(&cfg.training);

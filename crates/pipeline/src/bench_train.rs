@@ -3,7 +3,7 @@
 //! updates take.
 use crate::config::RunConfig;
 use crate::stage_env::StageEnv;
-use crate::train::{stage_pool, TrainRequest, TrainStageError};
+use crate::stage_request::{stage_pool, TrainRequest, TrainStageError};
 use serde::Serialize;
 use skillchain_rl::rng::{stream, Stream};
 use skillchain_rl::{Batch, Env, SacConfig, Trainer};

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use skillchain_rl::SacConfig;
 use skillchain_tasks::chains::{default_chain, StageConfig};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Training-loop parameters.
@@ -117,46 +118,67 @@ impl Default for TrainingConfig {
     }
 }
 
-/// The chain of every task (paper section 3); each is an ordered list of stages.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ChainsConfig {
-    pub door: Vec<StageConfig>,
-    pub stack: Vec<StageConfig>,
-    pub nut_square: Vec<StageConfig>,
-    pub nut_round: Vec<StageConfig>,
-}
+/// The chain of every task (paper section 3), keyed by task; each is an ordered list of stages. In a file
+/// each is `[[chains.<key>]]` with the task's config key (`door`, `stack`, `nut_square`, `nut_round`); a
+/// task the file does not list keeps its default chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainsConfig(BTreeMap<TaskKind, Vec<StageConfig>>);
 
 impl Default for ChainsConfig {
     fn default() -> Self {
-        Self {
-            door: default_chain(TaskKind::Door),
-            stack: default_chain(TaskKind::Stack),
-            nut_square: default_chain(TaskKind::NutSquare),
-            nut_round: default_chain(TaskKind::NutRound),
-        }
+        Self(TaskKind::ALL.into_iter().map(|t| (t, default_chain(t))).collect())
     }
 }
 
 impl ChainsConfig {
     /// The stages of `task`.
     pub fn of(&self, task: TaskKind) -> &[StageConfig] {
-        match task {
-            TaskKind::Door => &self.door,
-            TaskKind::Stack => &self.stack,
-            TaskKind::NutSquare => &self.nut_square,
-            TaskKind::NutRound => &self.nut_round,
-        }
+        &self.0[&task]
     }
 
     /// The stages of `task`, to change.
     pub fn of_mut(&mut self, task: TaskKind) -> &mut Vec<StageConfig> {
-        match task {
-            TaskKind::Door => &mut self.door,
-            TaskKind::Stack => &mut self.stack,
-            TaskKind::NutSquare => &mut self.nut_square,
-            TaskKind::NutRound => &mut self.nut_round,
+        self.0.get_mut(&task).expect("every task has a chain")
+    }
+}
+
+/// The config keys of the tasks' chains, in the paper's order.
+const CHAIN_KEYS: [&str; 4] = {
+    let t = TaskKind::ALL;
+    [t[0].spec().config_key, t[1].spec().config_key, t[2].spec().config_key, t[3].spec().config_key]
+};
+
+impl Serialize for ChainsConfig {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (task, stages) in &self.0 {
+            map.serialize_entry(task.spec().config_key, stages)?;
         }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for ChainsConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Chains;
+        impl<'de> serde::de::Visitor<'de> for Chains {
+            type Value = ChainsConfig;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table of stage lists keyed by task")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<ChainsConfig, A::Error> {
+                let mut chains = ChainsConfig::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    let Some(task) = TaskKind::ALL.into_iter().find(|t| t.spec().config_key == key) else {
+                        return Err(serde::de::Error::unknown_field(&key, &CHAIN_KEYS));
+                    };
+                    chains.0.insert(task, map.next_value()?);
+                }
+                Ok(chains)
+            }
+        }
+        deserializer.deserialize_map(Chains)
     }
 }
 

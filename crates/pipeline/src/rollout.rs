@@ -1,4 +1,4 @@
-//! Running stages: a learned policy acting deterministically, or a scripted one (`scripted`); and whole
+//! Running stages: a learned policy acting deterministically, or a scripted one (`skillchain_tasks::scripted`); and whole
 //! chains stage after stage, each starting from the state the previous one ended in.
 use skillchain_rl::Policy;
 use skillchain_sim::SimError;
@@ -6,17 +6,7 @@ use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
-pub use crate::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn, MotionGains};
-
-/// How one stage ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StageOutcome {
-    pub success: bool,
-    /// Control steps used.
-    pub steps: usize,
-    /// The physics diverged (counted; the stage failed).
-    pub unstable: bool,
-}
+pub use skillchain_tasks::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn, MotionGains, StageOutcome, GRIPPER};
 
 /// How a learned stage runs when chained: its horizon, whether it hands over at success
 /// (`training.horizon`, `training.terminate_on_success`), and whether it acts with the policy's mean
@@ -44,9 +34,6 @@ impl StageLimits {
 /// Called after every control step with the stage index and the step within the stage (for rendering).
 pub type StepHook<'a> = &'a mut dyn FnMut(&mut TaskEnv, usize, usize);
 
-/// Index of the gripper channel in the 8-D action.
-pub const GRIPPER: usize = 7;
-
 /// Width of a learned stage's policy output: 8 when it drives the gripper, 7 when the stage holds it.
 pub fn policy_action_dim(mode: GripperMode) -> usize {
     if mode == GripperMode::Policy { GRIPPER + 1 } else { GRIPPER }
@@ -58,14 +45,6 @@ pub fn gripper_channel(mode: GripperMode, policy_value: f64) -> f64 {
         GripperMode::Policy => policy_value,
         GripperMode::Open => -1.0,
         GripperMode::Closed => 1.0,
-    }
-}
-
-pub(crate) fn step_or_unstable(env: &mut TaskEnv, action: &[f64]) -> Result<bool, SimError> {
-    match env.step(action) {
-        Ok(()) => Ok(true),
-        Err(SimError::Unstable { .. }) => Ok(false),
-        Err(e) => Err(e),
     }
 }
 
@@ -95,8 +74,10 @@ pub fn run_learned(
         }
         let policy_gripper = act.get(GRIPPER).map_or(0.0, |&v| v as f64);
         a[GRIPPER] = gripper_channel(stage.gripper, policy_gripper);
-        if !step_or_unstable(env, &a)? {
-            return Ok(StageOutcome { success: false, steps: t + 1, unstable: true });
+        match env.step(&a) {
+            Ok(()) => {}
+            Err(SimError::Unstable { .. }) => return Ok(StageOutcome { success: false, steps: t + 1, unstable: true }),
+            Err(e) => return Err(e),
         }
         hook(env, t);
         // Read once per step: for the success check now and for the next observation.
@@ -124,13 +105,9 @@ pub fn run_stage(
     hook: &mut dyn FnMut(&mut TaskEnv, usize),
 ) -> Result<StageOutcome, SimError> {
     match (&stage.skill, policy) {
-        (Skill::Grasp(g), _) => run_grasp(env, g, hook),
-        (Skill::Orient(o), _) => run_orient(env, o, hook),
-        (Skill::Recentre(r), _) => run_recentre(env, r, hook),
-        (Skill::Realign(r), _) => run_realign(env, r, hook),
-        (Skill::Put(p), _) => run_put(env, p, hook),
-        (_, Some(policy)) => run_learned(env, stage, policy, limits, hook),
-        (_, None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
+        (Skill::Scripted(scripted), _) => scripted.run(env, hook),
+        (Skill::Learned(_), Some(policy)) => run_learned(env, stage, policy, limits, hook),
+        (Skill::Learned(_), None) => Err(SimError::MissingName { kind: "policy for stage", name: stage.name.clone() }),
     }
 }
 

@@ -5,7 +5,7 @@
 use crate::config::SelectScope;
 use crate::rollout::{passed, run_learned, run_stage, ChainPolicies, StageLimits};
 use crate::store::{load_policies, write_atomic, POLICY_FILE};
-use crate::train::{stage_pool, TrainRequest, TrainStageError};
+use crate::stage_request::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

@@ -1,41 +1,18 @@
 //! Training one learned stage with SAC from its start-state pool: per-episode CSV, moving-average plot,
 //! periodic atomic checkpoints (a kill loses at most one interval), resume, early stop at the success bar,
 //! and the exported policy.
-use crate::config::{RunConfig, TrainingConfig};
+use crate::config::TrainingConfig;
 use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
-use crate::rollout::StageLimits;
 use crate::selection::Selection;
-use crate::start_states::{build_pool, PoolError, PoolSpec, StartPool};
-use crate::store::{load_policies, stage_dir, write_atomic, StoreError, POLICY_FILE};
+use crate::store::{stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
-use skillchain_rl::{CheckpointError, Env, Policy, SacError, TrainError, Trainer};
-use skillchain_sim::SimError;
-use skillchain_tasks::{TaskEnv, TaskKind};
+use skillchain_rl::{Env, Policy, Trainer};
 use std::path::Path;
 use std::time::Instant;
 
-/// What to train.
-#[derive(Debug, Clone)]
-pub struct TrainRequest<'a> {
-    pub task: TaskKind,
-    pub stage_index: usize,
-    pub cfg: &'a RunConfig,
-    /// Run directory: earlier stages' policies are read from it, this stage's outputs go into it.
-    pub run_dir: &'a Path,
-    /// Episode budget of this stage.
-    pub episodes: usize,
-    /// Environment-step budget of this stage (training stops at the first episode end past it), if any.
-    pub max_env_steps: Option<u64>,
-    /// Master seed of the run.
-    pub seed: u64,
-    /// Continue from the stage's checkpoint if there is one.
-    pub resume: bool,
-    /// A policies directory whose actor for this stage (`<dir>/<stage>/policy.safetensors`) starts the
-    /// training, with fresh critics (see `sac.actor_warmup_updates`). Ignored when resuming from a checkpoint.
-    pub warm_start: Option<&'a Path>,
-}
+pub use crate::stage_request::{stage_pool, TrainRequest, TrainStageError};
 
 /// Where a warm-started stage's actor came from, also written as `warm_start.json` in the stage directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -83,27 +60,6 @@ pub struct StageSummary {
     pub checkpoint_s: f64,
 }
 
-/// Training failures.
-#[derive(Debug, thiserror::Error)]
-pub enum TrainStageError {
-    #[error("stage {0} of this chain is scripted (grasp/put); there is nothing to train")]
-    Scripted(String),
-    #[error("no stage {index} in the {task} chain")]
-    NoSuchStage { task: String, index: usize },
-    #[error(transparent)]
-    Store(#[from] StoreError),
-    #[error(transparent)]
-    Pool(#[from] PoolError),
-    #[error(transparent)]
-    Sim(#[from] SimError),
-    #[error(transparent)]
-    Sac(#[from] SacError),
-    #[error(transparent)]
-    Train(#[from] TrainError<SimError>),
-    #[error(transparent)]
-    Checkpoint(#[from] CheckpointError),
-}
-
 /// Derives the stage's own seed from the master seed (distinct streams per stage).
 pub fn stage_seed(master: u64, stage_index: usize) -> u64 {
     master.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(stage_index as u64 + 1)
@@ -131,18 +87,6 @@ fn refresh_pool(req: &TrainRequest<'_>, senv: &mut StageEnv, seed: u64, episodes
     tracing::info!(episodes, pool = pool.states.len(), attempts = pool.attempts, "start-state pool refreshed");
     senv.set_pool(pool);
     Ok(())
-}
-
-/// A fresh env and `size` start states of the requested stage, handed over by the run's earlier stages
-/// from the reset stream `seed` (an empty pool for the first stage).
-pub(crate) fn stage_pool(req: &TrainRequest<'_>, size: usize, seed: u64) -> Result<(TaskEnv, StartPool), TrainStageError> {
-    let stages = req.cfg.chains.of(req.task);
-    let t = &req.cfg.training;
-    let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
-    let mut policies = load_policies(req.run_dir, req.task, stages, req.stage_index, seed)?;
-    let spec = PoolSpec { stage_index: req.stage_index, size, max_attempts_per_state: t.start_pool_max_attempts_per_state, limits: StageLimits::of(t), seed };
-    let pool = build_pool(&mut env, stages, &mut policies, spec)?;
-    Ok((env, pool))
 }
 
 fn build_stage_env(req: &TrainRequest<'_>, seed: u64) -> Result<(StageEnv, usize, usize), TrainStageError> {

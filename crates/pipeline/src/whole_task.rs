@@ -2,12 +2,12 @@
 //! torque action (seven joints and the gripper), one horizon, and the chain's final success criterion as a
 //! sparse reward: 1 on the step it holds, which ends the episode. A loose object leaving the table also ends
 //! it (reward 0); the horizon and physics blow-ups truncate it.
-use crate::scripted::object_placed;
 use crate::stage_env::EpisodeFacts;
 use skillchain_rl::{Env, StepResult};
 use skillchain_sim::SimError;
 use skillchain_tasks::chains::StageConfig;
-use skillchain_tasks::skills::{evaluate, PutSkill, Skill};
+use skillchain_tasks::scripted::object_placed;
+use skillchain_tasks::skills::{evaluate, PutSkill, ScriptedSkill, Skill};
 use skillchain_tasks::TaskEnv;
 
 /// The horizon of a whole-task episode unless one is given: robosuite's benchmark used 500 control steps.
@@ -35,7 +35,7 @@ impl TaskGoal {
     pub fn of_chain(stages: &[StageConfig]) -> Result<Self, NoTaskGoal> {
         let last = stages.last().ok_or_else(|| NoTaskGoal("(empty chain)".into()))?;
         match &last.skill {
-            Skill::Put(p) => Ok(TaskGoal::Placed(p.clone())),
+            Skill::Scripted(ScriptedSkill::Put(p)) => Ok(TaskGoal::Placed(p.clone())),
             s if s.is_learned() => Ok(TaskGoal::Learned(s.clone())),
             _ => Err(NoTaskGoal(last.name.clone())),
         }
@@ -147,6 +147,7 @@ impl Env for WholeTaskEnv {
 mod tests {
     use super::*;
     use crate::RunConfig;
+    use skillchain_tasks::skills::LearnedSkill;
     use skillchain_tasks::TaskKind;
 
     fn door() -> WholeTaskEnv {
@@ -159,7 +160,7 @@ mod tests {
     #[test]
     fn the_door_goal_is_the_pull_and_a_closed_door_does_not_meet_it() {
         let mut e = door();
-        assert!(matches!(e.goal, TaskGoal::Learned(Skill::Turn(_))));
+        assert!(matches!(e.goal, TaskGoal::Learned(Skill::Learned(LearnedSkill::Turn(_)))));
         let obs = e.reset(3).unwrap();
         assert_eq!(obs.len(), TaskKind::Door.obs_dim());
         assert!(!e.goal.holds(e.task_env()));
@@ -189,7 +190,7 @@ mod tests {
         let mut e = WholeTaskEnv::new(env, TaskGoal::of_chain(cfg.chains.of(task)).unwrap(), 50, cfg.training.off_table_slack);
         e.reset(5).unwrap();
         assert!(!e.goal.holds(e.task_env()), "a fresh reset has the nut on the table, away from the peg");
-        let skillchain_tasks::objects::ObjectHandles::Nut(h) = e.task_env().objects().clone() else { panic!("nut scene") };
+        let skillchain_tasks::task::ObjectHandles::Nut(h) = e.task_env().objects().clone() else { panic!("nut scene") };
         let skillchain_tasks::quantities::Objects::Nut { peg_pos, .. } = e.task_env().quantities().objects else { panic!("nut quantities") };
         let z = e.task_env().config().nut.table_z + h.half_thickness;
         e.task_env_mut().set_free_pose(&h.nut, [peg_pos[0], peg_pos[1], z], 0.0);

@@ -7,13 +7,13 @@ use skillchain_pipeline::rollout::{chain_passed, run_chain, run_learned, ChainPo
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
 use skillchain_rl::{Policy, Sac, SacConfig};
 use skillchain_tasks::chains::{GripperMode, Retry, StageConfig};
-use skillchain_tasks::skills::{ReachSkill, ReachTarget, Skill};
+use skillchain_tasks::skills::{LearnedSkill, ReachSkill, ReachTarget, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 fn loose_reach(name: &str) -> StageConfig {
     StageConfig {
         name: name.into(),
-        skill: Skill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false, k_distance: 0.0, k_tilt: 0.0, success_speed: None }),
+        skill: Skill::Learned(LearnedSkill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false, k_distance: 0.0, k_tilt: 0.0, success_speed: None })),
         gripper: GripperMode::Open,
         episodes: Some(1),
         continue_on_failure: false,
@@ -57,7 +57,7 @@ fn start_states_are_the_states_the_previous_stage_ended_in() {
 fn a_pool_that_cannot_fill_fails_clearly() {
     let tmp = tempfile::tempdir().unwrap();
     let mut first = loose_reach("first");
-    if let Skill::Reach(r) = &mut first.skill {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut first.skill {
         r.success_sq = [1e-12; 3];
     }
     let stages = vec![first, loose_reach("second")];
@@ -72,7 +72,7 @@ fn a_pool_that_cannot_fill_fails_clearly() {
 fn a_stage_that_may_fail_hands_over_its_end_state_and_the_pool_keeps_it() {
     let tmp = tempfile::tempdir().unwrap();
     let mut first = loose_reach("first");
-    if let Skill::Reach(r) = &mut first.skill {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut first.skill {
         r.success_sq = [1e-12; 3];
     }
     let limits = StageLimits { horizon: 5, stop_on_success: true, deterministic: true };
@@ -98,7 +98,7 @@ fn default_config_round_trips_through_toml() {
     let cfg = RunConfig::default();
     let again = RunConfig::from_toml(&cfg.to_toml()).unwrap();
     assert_eq!(cfg, again);
-    let door: Vec<&str> = cfg.chains.door.iter().map(|s| s.name.as_str()).collect();
+    let door: Vec<&str> = cfg.chains.of(TaskKind::Door).iter().map(|s| s.name.as_str()).collect();
     assert_eq!(door, ["reach", "grasp", "turn", "pull"]);
 }
 
@@ -129,7 +129,7 @@ fn invalid_configs_name_the_key() {
 fn sampled_actions_differ_from_the_mean_and_replay_identically_from_the_same_seed() {
     let tmp = tempfile::tempdir().unwrap();
     let mut stage = loose_reach("reach");
-    if let Skill::Reach(r) = &mut stage.skill {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut stage.skill {
         r.success_sq = [1e-12; 3];
     }
     let run = |deterministic: bool| {
@@ -163,7 +163,7 @@ fn the_tally_counts_stages_after_a_continued_failure_apart_from_the_papers_proto
 fn a_failed_stage_with_a_retry_sends_the_chain_back_at_most_its_times() {
     let tmp = tempfile::tempdir().unwrap();
     let mut never = loose_reach("c");
-    if let Skill::Reach(r) = &mut never.skill {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut never.skill {
         r.success_sq = [1e-12; 3];
     }
     let limits = StageLimits { horizon: 4, stop_on_success: true, deterministic: true };
@@ -197,7 +197,7 @@ fn a_retry_must_go_back_to_an_earlier_stage() {
     let cases = [("reach", 1, "", true), ("turn", 1, "", false), ("pull", 1, "", false), ("nowhere", 1, "", false), ("reach", 0, "", false), ("reach", 1, "grasp", true), ("reach", 1, "reach", false), ("reach", 1, "turn", false)];
     for (from, times, skip, ok) in cases {
         let skip = if skip.is_empty() { vec![] } else { vec![skip.to_string()] };
-        cfg.chains.door[2].retry = Some(Retry { from: from.into(), times, skip });
+        cfg.chains.of_mut(TaskKind::Door)[2].retry = Some(Retry { from: from.into(), times, skip });
         let err = RunConfig::from_toml(&cfg.to_toml()).err().map(|e| e.to_string());
         assert_eq!(err.is_none(), ok, "retry from {from} x{times}: {err:?}");
         assert!(err.is_none_or(|e| e.contains("retry")));

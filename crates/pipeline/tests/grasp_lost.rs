@@ -6,7 +6,7 @@ use skillchain_pipeline::stage_env::StageEnv;
 use skillchain_pipeline::start_states::StartPool;
 use skillchain_pipeline::RunConfig;
 use skillchain_rl::Env;
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::skills::GraspSkill;
 use skillchain_tasks::{TaskEnv, TaskKind};
 

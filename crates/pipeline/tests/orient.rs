@@ -1,7 +1,7 @@
 //! The scripted finger orientation: the hand turns about the vertical until the fingers close across the
 //! line from cube A to cube B, taking the turn that keeps the wrist off its limit.
 use skillchain_pipeline::rollout::run_orient;
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::skills::OrientSkill;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 

@@ -2,14 +2,14 @@
 //! lowering under the joint impedance.
 use skillchain_pipeline::rollout::run_put;
 use skillchain_sim::{ik, math};
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::chains::default_chain;
-use skillchain_tasks::skills::{PutSkill, Skill};
+use skillchain_tasks::skills::{PutSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 fn stack_put() -> PutSkill {
     let put = default_chain(TaskKind::Stack).into_iter().find(|s| s.name == "put").unwrap();
-    let Skill::Put(p) = put.skill else { panic!("put stage") };
+    let Skill::Scripted(ScriptedSkill::Put(p)) = put.skill else { panic!("put stage") };
     PutSkill { retreat_steps: 0, ..p }
 }
 
@@ -61,9 +61,9 @@ fn lowering_moves_the_hand_straight_down_by_the_configured_distance() {
 #[test]
 fn lowering_without_stiffness_is_refused_by_validation() {
     let put = PutSkill { lower_distance: 0.05, lower_steps: 20, ..stack_put() };
-    let err = Skill::Put(put.clone()).validate().unwrap_err();
+    let err = Skill::Scripted(ScriptedSkill::Put(put.clone())).validate().unwrap_err();
     assert!(err.contains("lower_kp"), "{err}");
-    assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Put(PutSkill { lower_kp: 500.0, ..put })).validate().is_ok());
 }
 
 /// Levels cube A held 10 cm below the grip site, tilted `tilt` rad about world x (it falls away while the
@@ -120,15 +120,15 @@ fn levelling_turns_only_objects_pivoted_in_the_grasp_beyond_its_threshold() {
     let (miss, angle_miss, arc) = level_tilted_cube(0.3, 0.0, Some(0.17));
     assert!(miss < 0.005 && angle_miss < 0.01 && arc < 0.005, "held: {miss} m, {angle_miss} rad from the start pose, moved {arc} m");
     let put = PutSkill { level_steps: 20, level_min_pivot: Some(f64::NAN), lower_kp: 500.0, ..stack_put() };
-    assert!(Skill::Put(put).validate().unwrap_err().contains("level_min_pivot"));
+    assert!(Skill::Scripted(ScriptedSkill::Put(put)).validate().unwrap_err().contains("level_min_pivot"));
 }
 
 #[test]
 fn levelling_without_stiffness_is_refused_by_validation() {
     let put = PutSkill { level_steps: 20, ..stack_put() };
-    let err = Skill::Put(put.clone()).validate().unwrap_err();
+    let err = Skill::Scripted(ScriptedSkill::Put(put.clone())).validate().unwrap_err();
     assert!(err.contains("level_steps"), "{err}");
-    assert!(Skill::Put(PutSkill { lower_kp: 500.0, ..put }).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Put(PutSkill { lower_kp: 500.0, ..put })).validate().is_ok());
 }
 
 #[test]

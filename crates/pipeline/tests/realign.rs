@@ -1,7 +1,7 @@
 //! The scripted realign: a hand that misses the align criterion (Eq. 18) turns rigidly about the grip site
 //! until it points down with its yaw on the nut's; an aligned hand is left alone.
 use skillchain_pipeline::rollout::{run_realign, turn_hand, HandTurn, MotionGains};
-use skillchain_tasks::skills::{align_errors_sq, RealignSkill, Skill};
+use skillchain_tasks::skills::{align_errors_sq, RealignSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 const REALIGN: RealignSkill = RealignSkill { steps: 60, kp: 1000.0, kd: 40.0, joint_margin: 0.3, home_steps: 0, success_pitch_sq: 0.01, success_yaw_sq: 0.001 };
@@ -39,10 +39,10 @@ fn realign_leaves_an_aligned_hand_alone_and_is_validated() {
     let out = run_realign(&mut env, &REALIGN, &mut |_, _| {}).unwrap();
     assert!(out.success && out.steps == 0, "{out:?}");
     assert_eq!(env.snapshot(), state);
-    assert!(Skill::Realign(RealignSkill { steps: 0, ..REALIGN }).validate().unwrap_err().contains("steps"));
-    assert!(Skill::Realign(RealignSkill { joint_margin: 2.0, ..REALIGN }).validate().unwrap_err().contains("joint_margin"));
-    assert!(Skill::Realign(RealignSkill { success_yaw_sq: 0.0, ..REALIGN }).validate().unwrap_err().contains("success_pitch_sq/success_yaw_sq"));
+    assert!(Skill::Scripted(ScriptedSkill::Realign(RealignSkill { steps: 0, ..REALIGN })).validate().unwrap_err().contains("steps"));
+    assert!(Skill::Scripted(ScriptedSkill::Realign(RealignSkill { joint_margin: 2.0, ..REALIGN })).validate().unwrap_err().contains("joint_margin"));
+    assert!(Skill::Scripted(ScriptedSkill::Realign(RealignSkill { success_yaw_sq: 0.0, ..REALIGN })).validate().unwrap_err().contains("success_pitch_sq/success_yaw_sq"));
     let mut stack = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     stack.reset(1);
-    assert!(!Skill::Realign(REALIGN).applies_to(&stack.quantities()) && !Skill::Realign(REALIGN).is_learned());
+    assert!(!Skill::Scripted(ScriptedSkill::Realign(REALIGN)).applies_to(&stack.quantities()) && !Skill::Scripted(ScriptedSkill::Realign(REALIGN)).is_learned());
 }

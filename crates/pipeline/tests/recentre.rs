@@ -2,7 +2,7 @@
 //! hand's orientation kept.
 use skillchain_pipeline::rollout::run_recentre;
 use skillchain_sim::ik;
-use skillchain_tasks::skills::{reach_point, ReachTarget, RecentreSkill, Skill};
+use skillchain_tasks::skills::{reach_point, ReachTarget, RecentreSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 const RECENTRE: RecentreSkill = RecentreSkill { target: ReachTarget::NutHandle, offset: [0.0, 0.0, 0.1], steps: 40, kp: 1000.0, kd: 40.0 };
@@ -26,11 +26,11 @@ fn recentre_brings_the_grip_site_over_the_handle_with_the_orientation_kept() {
 
 #[test]
 fn recentre_is_validated_and_fits_only_scenes_with_its_target() {
-    assert!(Skill::Recentre(RECENTRE).validate().is_ok());
-    assert!(Skill::Recentre(RecentreSkill { steps: 0, ..RECENTRE }).validate().unwrap_err().contains("steps"));
-    assert!(Skill::Recentre(RecentreSkill { kd: f64::NAN, ..RECENTRE }).validate().unwrap_err().contains("kp/kd"));
-    assert!(Skill::Recentre(RecentreSkill { offset: [0.0, f64::INFINITY, 0.0], ..RECENTRE }).validate().unwrap_err().contains("offset"));
-    let skill = Skill::Recentre(RECENTRE);
+    assert!(Skill::Scripted(ScriptedSkill::Recentre(RECENTRE)).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Recentre(RecentreSkill { steps: 0, ..RECENTRE })).validate().unwrap_err().contains("steps"));
+    assert!(Skill::Scripted(ScriptedSkill::Recentre(RecentreSkill { kd: f64::NAN, ..RECENTRE })).validate().unwrap_err().contains("kp/kd"));
+    assert!(Skill::Scripted(ScriptedSkill::Recentre(RecentreSkill { offset: [0.0, f64::INFINITY, 0.0], ..RECENTRE })).validate().unwrap_err().contains("offset"));
+    let skill = Skill::Scripted(ScriptedSkill::Recentre(RECENTRE));
     assert!(!skill.is_learned());
     let mut stack = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     stack.reset(1);

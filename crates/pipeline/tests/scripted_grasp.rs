@@ -2,7 +2,7 @@
 //! lift (the closed hand rises with the object).
 use skillchain_pipeline::rollout::run_grasp;
 use skillchain_tasks::quantities::Objects;
-use skillchain_tasks::skills::{GraspSkill, Skill};
+use skillchain_tasks::skills::{GraspSkill, ScriptedSkill, Skill};
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 mod common;
@@ -31,9 +31,9 @@ fn centring_brings_the_grip_site_onto_the_door_handle_before_closing() {
 #[test]
 fn centring_without_stiffness_is_refused_by_validation() {
     let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 5, centre_kp: 0.0, centre_kd: 0.0, lift_steps: 0, lift_distance: 0.0 };
-    let err = Skill::Grasp(grasp.clone()).validate().unwrap_err();
+    let err = Skill::Scripted(ScriptedSkill::Grasp(grasp.clone())).validate().unwrap_err();
     assert!(err.contains("centre_kp"), "{err}");
-    assert!(Skill::Grasp(GraspSkill { centre_kp: 1000.0, ..grasp }).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Grasp(GraspSkill { centre_kp: 1000.0, ..grasp })).validate().is_ok());
 }
 
 /// Cube A (4 cm) floating level between the fingers at the reset pose, each pad 1 mm from it, then grasped
@@ -60,8 +60,8 @@ fn lifting_raises_the_grasped_object_by_the_lift_distance() {
 #[test]
 fn lifting_needs_stiffness_and_a_finite_distance() {
     let grasp = GraspSkill { close_steps: 10, settle_steps: 0, centre_steps: 0, centre_kp: 0.0, centre_kd: 0.0, lift_steps: 20, lift_distance: 0.04 };
-    assert!(Skill::Grasp(grasp.clone()).validate().unwrap_err().contains("centre_kp"));
+    assert!(Skill::Scripted(ScriptedSkill::Grasp(grasp.clone())).validate().unwrap_err().contains("centre_kp"));
     let stiff = GraspSkill { centre_kp: 1000.0, centre_kd: 40.0, ..grasp };
-    assert!(Skill::Grasp(stiff.clone()).validate().is_ok());
-    assert!(Skill::Grasp(GraspSkill { lift_distance: f64::NAN, ..stiff }).validate().unwrap_err().contains("lift_distance"));
+    assert!(Skill::Scripted(ScriptedSkill::Grasp(stiff.clone())).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Grasp(GraspSkill { lift_distance: f64::NAN, ..stiff })).validate().unwrap_err().contains("lift_distance"));
 }

@@ -7,10 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::checkpoint::io::{parse_json, read_file, TensorReader, TensorSet};
 use crate::error::CheckpointError;
-use crate::mlp::{Mlp, MlpCache, MlpShape};
+use crate::mlp::{Mlp, MlpShape};
 use crate::rng::{stream, Stream};
-use crate::sac::squash::{LogStdBounds, PolicySample};
-use crate::sac::{fill_normal, Sac};
+use crate::sac::squash::LogStdBounds;
+use crate::sac::acting::ActBuffers;
+use crate::sac::Sac;
 
 /// Format version of policy files.
 pub const POLICY_FORMAT_VERSION: u32 = 1;
@@ -34,36 +35,6 @@ pub struct PolicyMeta {
     pub log_std_min: f32,
     /// Upper log-std bound of the squashed Gaussian.
     pub log_std_max: f32,
-}
-
-/// Single-observation buffers for computing actions without allocating.
-#[derive(Debug, Clone)]
-pub(crate) struct ActBuffers {
-    cache: MlpCache,
-    sample: PolicySample,
-}
-
-impl ActBuffers {
-    /// Buffers for an actor of `shape` with `act_dim` actions.
-    pub fn new(shape: &MlpShape, act_dim: usize) -> Self {
-        ActBuffers { cache: MlpCache::new(shape, 1), sample: PolicySample::new(1, act_dim) }
-    }
-
-    /// One action from `actor`: tanh(μ) if `deterministic`, else a squashed-Gaussian sample.
-    pub fn act(&mut self, actor: &Mlp, bounds: LogStdBounds, rng: &mut ChaCha8Rng, obs: &[f32], deterministic: bool, out: &mut [f32]) {
-        actor.forward(obs, &mut self.cache);
-        let head = self.cache.output();
-        if deterministic {
-            let act_dim = out.len();
-            for (o, &m) in out.iter_mut().zip(&head[..act_dim]) {
-                *o = m.tanh();
-            }
-        } else {
-            fill_normal(rng, &mut self.sample.eps);
-            self.sample.compute(head, bounds);
-            out.copy_from_slice(&self.sample.action);
-        }
-    }
 }
 
 /// A trained actor for inference only.

@@ -1,13 +1,13 @@
 //! Hand-over facts: the few numbers that say how close a stage's end state came to its success test, named,
 //! for `eval --json` to summarise over the episodes in which the stage failed.
 use crate::quantities::{Objects, Quantities};
-use crate::skills::{align_errors_sq, reach_point, up_axis_cosine, Skill};
+use crate::skills::{align_errors_sq, reach_point, up_axis_cosine, LearnedSkill, Skill};
 
 /// Named facts of the state `q` as stage `skill` sees it (distances in m, angles in rad, flags 0/1).
 pub fn facts(skill: &Skill, q: &Quantities) -> Vec<(&'static str, f64)> {
     let grasping = ("grasping", f64::from(u8::from(q.grasping)));
     match (skill, &q.objects) {
-        (Skill::Reach(s), _) => match reach_point(s.target, &s.offset, q) {
+        (Skill::Learned(LearnedSkill::Reach(s)), _) => match reach_point(s.target, &s.offset, q) {
             Some(t) => vec![
                 ("xy_error_m", (q.ee.pos[0] - t[0]).hypot(q.ee.pos[1] - t[1])),
                 ("z_error_m", q.ee.pos[2] - t[2]),
@@ -16,8 +16,8 @@ pub fn facts(skill: &Skill, q: &Quantities) -> Vec<(&'static str, f64)> {
             ],
             None => vec![],
         },
-        (Skill::Turn(s), Objects::Door { hinge, latch, .. }) => vec![("hinge_rad", *hinge), ("latch_rad", *latch), ("target_rad", s.target), grasping],
-        (Skill::Align(_), _) => align_errors_sq(q).map_or_else(Vec::new, |[p, y]| vec![("pitch_error_rad", p.sqrt()), ("yaw_error_rad", y.sqrt())]),
+        (Skill::Learned(LearnedSkill::Turn(s)), Objects::Door { hinge, latch, .. }) => vec![("hinge_rad", *hinge), ("latch_rad", *latch), ("target_rad", s.target), grasping],
+        (Skill::Learned(LearnedSkill::Align(_)), _) => align_errors_sq(q).map_or_else(Vec::new, |[p, y]| vec![("pitch_error_rad", p.sqrt()), ("yaw_error_rad", y.sqrt())]),
         (_, Objects::Nut { nut, peg_pos, .. }) => vec![
             ("nut_xy_to_peg_m", (nut.pos[0] - peg_pos[0]).hypot(nut.pos[1] - peg_pos[1])),
             ("nut_z_above_peg_origin_m", nut.pos[2] - peg_pos[2]),

@@ -1,17 +1,18 @@
-//! Tasks: the four scenes (door, stack, nut-square, nut-round), their seeded resets, the paper's observations
-//! (Table 1), the task quantities rewards need, the reward and success formulas (`skills`, `scripted`), the default
-//! chains and the paper-protocol check (`protocol`).
+//! Tasks: the four scenes, one module each under `task` (handles, seeded placement, how the quantities
+//! are read, the observation layout of Table 1, the default chain); the simulated environment (`env`); the
+//! skills a stage runs, learned (`learned`: the paper's rewards and success criteria) or scripted
+//! (`scripted`: grasp, put and our corrections, each with its execution); the chains as data (`chains`)
+//! and the paper-protocol check (`protocol`).
 pub mod bench;
 pub mod chains;
 pub mod config;
 pub mod diagnose;
 pub mod end_to_end;
 pub mod env;
-pub mod objects;
+pub mod learned;
 pub mod protocol;
 pub mod observation;
 pub mod quantities;
-pub mod scenes;
 pub mod scripted;
 pub mod skills;
 pub mod task;

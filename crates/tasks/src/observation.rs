@@ -9,10 +9,7 @@
 //! S~_n (6 values) is the position difference (3) and the orientation difference as (roll, pitch, yaw) of
 //! the tool frame minus those of the nut (3; yaw wrapped to [-pi/2, pi/2) because the two-finger gripper is
 //! symmetric under a half turn). That gives 32 + 14 = 46 (door), 32 + 19 = 51 (stack), 32 + 25 = 57 (nuts).
-use crate::quantities::{Objects, Quantities};
-use crate::task::TaskKind;
 use skillchain_sim::math::{wrap_angle, wrap_half_turn};
-use skillchain_sim::Simulation;
 use std::ops::Range;
 
 /// Named slices of an observation vector.
@@ -22,33 +19,9 @@ pub struct ObsLayout {
     pub fields: &'static [(&'static str, usize)],
 }
 
-const ROBOT: [(&str, usize); 6] =
+/// The robot part of every task's observation (32 values).
+pub const ROBOT: [(&str, usize); 6] =
     [("p_ee", 3), ("q_ee", 4), ("joint_cos", 7), ("joint_sin", 7), ("joint_vel", 7), ("gripper", 4)];
-
-const DOOR: &[(&str, usize)] = &[
-    ROBOT[0], ROBOT[1], ROBOT[2], ROBOT[3], ROBOT[4], ROBOT[5],
-    ("p_handle", 3), ("ee_minus_handle", 3), ("p_door", 3), ("ee_minus_door", 3), ("hinge_angle", 1), ("handle_angle", 1),
-];
-const STACK: &[(&str, usize)] = &[
-    ROBOT[0], ROBOT[1], ROBOT[2], ROBOT[3], ROBOT[4], ROBOT[5],
-    ("p_block", 3), ("q_block", 4), ("ee_minus_block", 3), ("p_base", 3), ("ee_minus_base", 3), ("block_minus_base", 3),
-];
-const NUT: &[(&str, usize)] = &[
-    ROBOT[0], ROBOT[1], ROBOT[2], ROBOT[3], ROBOT[4], ROBOT[5],
-    ("p_nut", 3), ("q_nut", 4), ("ee_minus_nut_pos", 3), ("ee_minus_nut_rpy", 3),
-    ("p_nut_handle", 3), ("ee_minus_nut_handle", 3), ("p_peg", 3), ("nut_minus_peg", 3),
-];
-
-/// The layout of a task's observation.
-pub fn layout(task: TaskKind) -> ObsLayout {
-    ObsLayout {
-        fields: match task {
-            TaskKind::Door => DOOR,
-            TaskKind::Stack => STACK,
-            TaskKind::NutSquare | TaskKind::NutRound => NUT,
-        },
-    }
-}
 
 impl ObsLayout {
     /// Total length.
@@ -69,47 +42,14 @@ impl ObsLayout {
     }
 }
 
-/// Writes the observation of the current state into `out` (cleared first), in the layout of `layout()`.
-/// Every positional difference is multiplied by `difference_scale` (`env.difference_scale`, 1 = paper).
-pub fn write(sim: &Simulation, q: &Quantities, difference_scale: f64, out: &mut Vec<f32>) {
-    let sub = |a: &[f64; 3], b: &[f64; 3]| [0, 1, 2].map(|i| (a[i] - b[i]) * difference_scale);
-    out.clear();
-    let mut put = |vals: &[f64]| out.extend(vals.iter().map(|&v| v as f32));
-    let ee = &q.ee;
-    put(&ee.pos);
-    put(&ee.quat);
-    let joints = sim.arm_q();
-    put(&joints.map(f64::cos));
-    put(&joints.map(f64::sin));
-    put(&sim.arm_qd());
-    put(&sim.gripper_state());
-    match &q.objects {
-        Objects::Door { handle_pos, door_pos, hinge, latch } => {
-            put(handle_pos);
-            put(&sub(&ee.pos, handle_pos));
-            put(door_pos);
-            put(&sub(&ee.pos, door_pos));
-            put(&[*hinge, *latch]);
-        }
-        Objects::Stack { block, base } => {
-            put(&block.pos);
-            put(&block.quat);
-            put(&sub(&ee.pos, &block.pos));
-            put(&base.pos);
-            put(&sub(&ee.pos, &base.pos));
-            put(&sub(&block.pos, &base.pos));
-        }
-        Objects::Nut { nut, nut_rpy, handle_pos, peg_pos, .. } => {
-            put(&nut.pos);
-            put(&nut.quat);
-            put(&sub(&ee.pos, &nut.pos));
-            put(&orientation_difference(&ee.rpy, nut_rpy));
-            put(handle_pos);
-            put(&sub(&ee.pos, handle_pos));
-            put(peg_pos);
-            put(&sub(&nut.pos, peg_pos));
-        }
-    }
+/// Appends `vals` to an observation.
+pub(crate) fn push(out: &mut Vec<f32>, vals: &[f64]) {
+    out.extend(vals.iter().map(|&v| v as f32));
+}
+
+/// Appends the positional difference `a - b`, times `scale`.
+pub(crate) fn push_difference(out: &mut Vec<f32>, a: &[f64; 3], b: &[f64; 3], scale: f64) {
+    push(out, &[0, 1, 2].map(|i| (a[i] - b[i]) * scale));
 }
 
 /// Tool-frame (roll, pitch, yaw) minus the nut's, wrapped: the orientation half of S~_n.

@@ -3,10 +3,9 @@
 //! the paper's "single joint and gripper actions". A recipe that declares `protocol = "paper"` is checked
 //! when it is loaded; `eval` labels any chain with the protocol it satisfies.
 use crate::chains::{default_chain, StageConfig};
-use crate::skills::Skill;
+use crate::skills::{LearnedSkill, ScriptedSkill, Skill};
 use crate::task::TaskKind;
 use serde::{Deserialize, Serialize};
-use std::mem::discriminant;
 
 /// Which rules a chain follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -54,7 +53,7 @@ pub fn check_paper_protocol(task: TaskKind, stages: &[StageConfig]) -> Result<()
         let Some(expected) = paper.get(i) else {
             return Err(violation(&s.name, format!("the paper's {task} chain has {} stages ({})", paper.len(), names(&paper))));
         };
-        if s.name != expected.name || discriminant(&s.skill) != discriminant(&expected.skill) {
+        if s.name != expected.name || s.skill.kind() != expected.skill.kind() {
             return Err(violation(&s.name, format!("stage {} of the paper's {task} chain is '{}' ({})", i + 1, expected.name, names(&paper))));
         }
         if s.retry.is_some() {
@@ -84,9 +83,9 @@ pub fn check_end_to_end(task: TaskKind, stages: &[StageConfig]) -> Result<(), Pr
         return Err(violation(name, format!("the end-to-end baseline is one stage, this chain has {}", stages.len())));
     };
     let fits = match &s.skill {
-        Skill::Staged(StagedReward::Door(_)) => task == TaskKind::Door,
-        Skill::Staged(StagedReward::Stack(_)) => task == TaskKind::Stack,
-        Skill::Staged(StagedReward::Nut(_)) => task.is_nut(),
+        Skill::Learned(LearnedSkill::Staged(StagedReward::Door(_))) => task == TaskKind::Door,
+        Skill::Learned(LearnedSkill::Staged(StagedReward::Stack(_))) => task == TaskKind::Stack,
+        Skill::Learned(LearnedSkill::Staged(StagedReward::Nut(_))) => task.is_nut(),
         _ => return Err(violation(&s.name, "the end-to-end stage must have `kind = \"staged\"`")),
     };
     if !fits {
@@ -122,11 +121,11 @@ fn names(stages: &[StageConfig]) -> String {
 fn scripted_within_paper(skill: &Skill) -> Result<(), String> {
     let none = |what: &str, active: bool| if active { Err(format!("{what}: IK/Cartesian motion beyond the paper's gripper and one-joint actions")) } else { Ok(()) };
     match skill {
-        Skill::Grasp(g) => {
+        Skill::Scripted(ScriptedSkill::Grasp(g)) => {
             none("grasp centring (`centre_steps`)", g.centre_steps > 0)?;
             none("grasp lift (`lift_steps`)", g.lift_steps > 0)
         }
-        Skill::Put(p) => {
+        Skill::Scripted(ScriptedSkill::Put(p)) => {
             none("put lowering (`lower_distance`)", p.lower_distance > 0.0)?;
             none("put levelling (`level_steps`)", p.level_steps > 0)?;
             none("put centring (`centre_steps`)", p.centre_steps > 0)?;
@@ -135,8 +134,8 @@ fn scripted_within_paper(skill: &Skill) -> Result<(), String> {
             }
             Ok(())
         }
-        Skill::Assemble(a) if a.offset != [0.0; 3] => Err("assembly target offset (`offset`): Eq. 20's box is at the peg, so that the learned assembly does the peg-in-hole".into()),
-        Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) => Err("a scripted hand motion toward object poses".into()),
+        Skill::Learned(LearnedSkill::Assemble(a)) if a.offset != [0.0; 3] => Err("assembly target offset (`offset`): Eq. 20's box is at the peg, so that the learned assembly does the peg-in-hole".into()),
+        Skill::Scripted(ScriptedSkill::Orient(_)) | Skill::Scripted(ScriptedSkill::Recentre(_)) | Skill::Scripted(ScriptedSkill::Realign(_)) => Err("a scripted hand motion toward object poses".into()),
         _ => Ok(()),
     }
 }

@@ -1,6 +1,5 @@
 //! Task quantities read from the simulation: everything the observations, rewards and success checks use.
-use crate::objects::{FreeBody, ObjectHandles};
-use skillchain_sim::math::{mat_to_quat, mat_to_rpy, quat_to_mat};
+use skillchain_sim::math::{mat_to_quat, mat_to_rpy};
 use skillchain_sim::Simulation;
 
 /// End-effector quantities common to every task.
@@ -25,7 +24,7 @@ pub struct Pose {
     pub quat: [f64; 4],
 }
 
-/// Task-specific object quantities.
+/// Task-specific object quantities, read by each task's module (`task::TaskScene::read`).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Objects {
     Door {
@@ -88,53 +87,10 @@ pub fn end_effector(sim: &Simulation) -> EndEffector {
     EndEffector { pos: sim.grip_pos(), quat: mat_to_quat(&r), rpy: mat_to_rpy(&tool), speed }
 }
 
-fn free_pose(sim: &Simulation, body: &FreeBody) -> Pose {
-    let q = &sim.data().qpos()[body.qpos..body.qpos + 7];
-    Pose { pos: [q[0], q[1], q[2]], quat: [q[3], q[4], q[5], q[6]] }
-}
-
-fn pads_touch_any(sim: &Simulation, geoms: &[usize]) -> bool {
-    sim.handles().pads.iter().all(|&pad| geoms.iter().any(|&g| sim.in_contact(pad, g)))
-}
-
 /// The 8 action channels' force magnitudes: 7 arm actuators and the gripper (mean of the two servos).
-fn force_abs_sum(sim: &Simulation) -> f64 {
+pub fn force_abs_sum(sim: &Simulation) -> f64 {
     let h = sim.handles();
     let f = sim.actuator_forces();
     let arm: f64 = h.arm_actuator.iter().map(|&a| f[a].abs()).sum();
     arm + 0.5 * (f[h.finger_actuator[0]].abs() + f[h.finger_actuator[1]].abs())
-}
-
-/// Reads all quantities of the current state.
-pub fn read(sim: &Simulation, objects: &ObjectHandles) -> Quantities {
-    let d = sim.data();
-    let scene = match objects {
-        ObjectHandles::Door(_) => SceneFacts::default(),
-        ObjectHandles::Stack(h) => SceneFacts { table_z: h.table.top_z, half_heights: [h.half_a, h.half_b] },
-        ObjectHandles::Nut(h) => SceneFacts { table_z: h.table.top_z, half_heights: [h.half_thickness, 0.0] },
-    };
-    let (objects, grasping) = match objects {
-        ObjectHandles::Door(h) => (
-            Objects::Door {
-                handle_pos: d.site_xpos()[h.handle_site],
-                door_pos: d.site_xpos()[h.door_site],
-                hinge: d.qpos()[h.hinge.0],
-                latch: d.qpos()[h.latch.0],
-            },
-            pads_touch_any(sim, &[h.lever]),
-        ),
-        ObjectHandles::Stack(h) => (
-            Objects::Stack { block: free_pose(sim, &h.cube_a), base: free_pose(sim, &h.cube_b) },
-            pads_touch_any(sim, &h.cube_a.geoms),
-        ),
-        ObjectHandles::Nut(h) => {
-            let nut = free_pose(sim, &h.nut);
-            let nut_rpy = mat_to_rpy(&quat_to_mat(&nut.quat));
-            let handle_pos = d.site_xpos()[h.handle_site];
-            let v = &d.qvel()[h.nut.dof..h.nut.dof + 3];
-            let nut_vel = [v[0], v[1], v[2]];
-            (Objects::Nut { nut, nut_rpy, handle_pos, peg_pos: h.peg_pos, nut_vel }, pads_touch_any(sim, &h.nut.geoms))
-        }
-    };
-    Quantities { ee: end_effector(sim), objects, scene, grasping, actuator_force_abs_sum: force_abs_sum(sim) }
 }

@@ -1,212 +1,109 @@
-//! Subtask skills: the paper's task-specific rewards (Eq. 9-11, Tables 2-3) and success criteria
-//! (Eq. 12-20); the scripted grasp, orientation and put are in `scripted`. Every weight, target and threshold is a config value whose
-//! default is the paper's; the doc comment of each names its equation.
-use crate::quantities::{Objects, Quantities};
+//! A chain stage's skill: learned (trained with SAC under a task-specific reward, `learned`) or scripted
+//! (run by script, `scripted`). The two are different types, so a new kind is classified where it is
+//! declared. In a config a skill is one table whose `kind` names it (`reach`, `turn`, `align`, `assemble`,
+//! `staged`; `grasp`, `orient`, `recentre`, `realign`, `put`).
+use crate::quantities::Quantities;
 use serde::{Deserialize, Serialize};
-use skillchain_sim::math::wrap_half_turn;
-use std::f64::consts::PI;
 
-pub use crate::scripted::{fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RealignSkill, RecentreSkill};
-
-/// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ReachTarget {
-    /// P_h, the door handle.
-    DoorHandle,
-    /// P_b, the target block (cube A).
-    Block,
-    /// P_s, the base block (cube B); "over" it via the offset.
-    BaseBlock,
-    /// P_nh, the nut handle; "above" it via the offset.
-    NutHandle,
-}
-
-/// Which angle a turning/pulling skill drives (Table 3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DoorAngle {
-    /// Theta_h, the handle (latch) angle.
-    Handle,
-    /// Theta_i, the hinge angle.
-    Hinge,
-}
-
-/// Reaching: r = P_e^T K P_e + r_e with P_e = P_ee - (P_t + offset) (Eq. 9); success when every squared
-/// axis error is below its threshold (Eq. 12, 15, 16, 17, 19).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReachSkill {
-    pub target: ReachTarget,
-    /// Target offset added to the target point, m (e.g. "over the base block", "above the nut handle").
-    #[serde(default)]
-    pub offset: [f64; 3],
-    /// Diagonal of K (Table 2): door (-0.5, -2, -4), other reaches (-2, -2, -1).
-    pub k: [f64; 3],
-    /// Squared-error success thresholds per axis, m^2: door 7.5e-5 each (Eq. 12); others
-    /// (1.25e-4, 1.25e-4, 1.75e-4) (Eq. 15-17, 19).
-    pub success_sq: [f64; 3],
-    /// Success also requires the object to be held (stack reach-over, Eq. 16: "grasped the target block").
-    #[serde(default)]
-    pub require_grasp: bool,
-    /// Weight of an added linear distance term `k_distance * |P_e|` (our extension; default 0 = the paper's
-    /// Eq. 9). The quadratic term's slope vanishes at the target (4 cm^-1 smaller at 1 cm than at 25 cm),
-    /// the linear one's does not, so the last centimetres into the success box still pay.
-    #[serde(default)]
-    pub k_distance: f64,
-    /// Weight of an added tilt term `k_tilt * (1 - cos tilt)`, tilt = angle between the grip site's approach
-    /// axis and straight down (our extension; default 0 = the paper's Eq. 9). The paper's reach rewards
-    /// position only; a stack reach that arrives 20-50 deg tilted squeezes the cube against the hand.
-    #[serde(default)]
-    pub k_tilt: f64,
-    /// Success also requires the grip site's speed below this, m/s (our extension; default none = the
-    /// paper's Eq. 12-19, position only). A stricter criterion than the paper's: the stage then hands over
-    /// with the hand nearly at rest, which a put that only opens the gripper needs (a cube released while
-    /// the hand still moves lands beside cube B).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub success_speed: Option<f64>,
-}
-
-/// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
-/// (Eq. 13: 0.0025 for the handle at 5 pi/12; Eq. 14: 0.02 for the hinge at pi/6).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AngleSkill {
-    pub angle: DoorAngle,
-    /// Target angle Theta, rad (Table 3: 5 pi/12 turning, pi/6 pulling).
-    pub target: f64,
-    /// K_o (Table 3: -10).
-    pub k: f64,
-    /// Success threshold on the squared angle error, rad^2.
-    pub success_sq: f64,
-}
-
-/// Aligning: r = K_theta dtheta^2 + K_phi dphi^2 + r_e on the pitch and yaw differences between the tool
-/// frame and the nut (Eq. 10); success dtheta^2 < 0.01 and dphi^2 < 0.001 (Eq. 18). The yaw difference is
-/// taken modulo a half turn (the two-finger gripper is symmetric).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AlignSkill {
-    /// K_theta (Eq. 10: -1).
-    pub k_pitch: f64,
-    /// K_phi (Eq. 10: -1).
-    pub k_yaw: f64,
-    /// Eq. 18: 0.01.
-    pub success_pitch_sq: f64,
-    /// Eq. 18: 0.001.
-    pub success_yaw_sq: f64,
-}
-
-/// Assembly: r = P_e^T K P_e + r_e with P_e = P_n - (P_p + offset) (Eq. 11, K = diag(-2, -2, -1));
-/// success per axis squared error (Eq. 20: 1.25e-4, 1.25e-4, 1.75e-4). The optional orientation term
-/// `k_orientation * dyaw^2` (dyaw = nut yaw relative to the peg, modulo `symmetry`) is our extension for the
-/// square nut (paper section 6); its default 0 is the paper's reward.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AssembleSkill {
-    pub k: [f64; 3],
-    pub success_sq: [f64; 3],
-    /// Offset of the target from the peg origin, m (default 0: the nut's centre at the peg body's origin,
-    /// 10 cm below the peg's top and 3 cm above the table, which is only reachable with the nut around the
-    /// peg; a nut resting flat on the table lies just below the box).
-    #[serde(default)]
-    pub offset: [f64; 3],
-    /// Weight of the squared nut-yaw error (default 0 = paper).
-    #[serde(default)]
-    pub k_orientation: f64,
-    /// Rotational symmetry of the nut's hole, rad (pi/2 square, 2 pi round).
-    #[serde(default = "default_symmetry")]
-    pub symmetry: f64,
-    /// Weight of an added linear distance term `k_distance * |P_e|` (our extension, as on the reaches;
-    /// default 0 = the paper's Eq. 11).
-    #[serde(default)]
-    pub k_distance: f64,
-    /// Success also requires |dyaw| (modulo `symmetry`) below this, rad (our extension; default none = the
-    /// paper's Eq. 20, position only). A square nut dropped over its peg seats only when roughly square to it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub success_yaw: Option<f64>,
-    /// Weight of an added tilt term `k_tilt * (1 - cos tilt)`, tilt = angle between the nut's axis and the
-    /// vertical (our extension; default 0 = the paper's Eq. 11). A nut carried by its handle hangs tilted with
-    /// the hand, and one released more than about 0.5 rad tilted jams on the peg.
-    #[serde(default)]
-    pub k_tilt: f64,
-    /// Success also requires the nut's tilt below this, rad (our extension; default none = Eq. 20).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub success_tilt: Option<f64>,
-    /// Success also requires the nut's speed below this, m/s (our extension; default none = Eq. 20). A nut
-    /// released while still moving drifts by its speed times the fall time and catches the peg's rim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub success_speed: Option<f64>,
-    /// A cost for carrying the nut below the peg's top while it is not over the peg (our shaping; default
-    /// none = the paper's Eq. 11, whose straight line to the peg's origin runs into the peg's side).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub clearance: Option<Clearance>,
-}
-
-/// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
-/// (in xy), the reward adds `k * max(0, (peg_z + height) - nut_z)`, so that the way to Eq. 11's optimum
-/// goes up over the peg's top and down around it. Within `radius` the term is 0, so entering the column
-/// above the peg never lowers the reward.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Clearance {
-    /// Weight per metre below the clearance height (<= 0).
-    pub k: f64,
-    /// Clearance height of the nut's centre above the peg's origin, m (the peg's top is 0.1 m above it).
-    pub height: f64,
-    /// xy distance from the peg's axis inside which the term is off, m.
-    pub radius: f64,
-}
-
-impl Clearance {
-    /// The clearance term for a nut at `nut` and a peg whose origin is `peg`.
-    pub fn reward(&self, nut: &[f64; 3], peg: &[f64; 3]) -> f64 {
-        let off_axis = (nut[0] - peg[0]).hypot(nut[1] - peg[1]) > self.radius;
-        if off_axis { self.k * (peg[2] + self.height - nut[2]).max(0.0) } else { 0.0 }
-    }
-}
-
-fn default_symmetry() -> f64 {
-    PI / 2.0
-}
+pub use crate::end_to_end::StagedReward;
+pub use crate::learned::{
+    align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine, AlignSkill, AngleSkill,
+    AssembleSkill, Clearance, DoorAngle, LearnedSkill, ReachSkill, ReachTarget,
+};
+pub use crate::scripted::{
+    fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RealignSkill, RecentreSkill,
+    ScriptedSkill,
+};
 
 /// One skill of a chain.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(from = "SkillDef", into = "SkillDef")]
 pub enum Skill {
+    Learned(LearnedSkill),
+    Scripted(ScriptedSkill),
+}
+
+/// A skill as a config file gives it: one table tagged by `kind`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+enum SkillDef {
     Reach(ReachSkill),
     Turn(AngleSkill),
     Align(AlignSkill),
     Assemble(AssembleSkill),
+    Staged(StagedReward),
     Grasp(GraspSkill),
     Orient(OrientSkill),
     Recentre(RecentreSkill),
     Realign(RealignSkill),
     Put(PutSkill),
-    /// The whole task under robosuite's staged reward: the end-to-end baseline's one learned stage.
-    Staged(crate::end_to_end::StagedReward),
+}
+
+impl From<SkillDef> for Skill {
+    fn from(d: SkillDef) -> Self {
+        use {LearnedSkill as L, ScriptedSkill as S};
+        match d {
+            SkillDef::Reach(s) => Skill::Learned(L::Reach(s)),
+            SkillDef::Turn(s) => Skill::Learned(L::Turn(s)),
+            SkillDef::Align(s) => Skill::Learned(L::Align(s)),
+            SkillDef::Assemble(s) => Skill::Learned(L::Assemble(s)),
+            SkillDef::Staged(s) => Skill::Learned(L::Staged(s)),
+            SkillDef::Grasp(s) => Skill::Scripted(S::Grasp(s)),
+            SkillDef::Orient(s) => Skill::Scripted(S::Orient(s)),
+            SkillDef::Recentre(s) => Skill::Scripted(S::Recentre(s)),
+            SkillDef::Realign(s) => Skill::Scripted(S::Realign(s)),
+            SkillDef::Put(s) => Skill::Scripted(S::Put(s)),
+        }
+    }
+}
+
+impl From<Skill> for SkillDef {
+    fn from(s: Skill) -> Self {
+        use {LearnedSkill as L, ScriptedSkill as S};
+        match s {
+            Skill::Learned(L::Reach(s)) => SkillDef::Reach(s),
+            Skill::Learned(L::Turn(s)) => SkillDef::Turn(s),
+            Skill::Learned(L::Align(s)) => SkillDef::Align(s),
+            Skill::Learned(L::Assemble(s)) => SkillDef::Assemble(s),
+            Skill::Learned(L::Staged(s)) => SkillDef::Staged(s),
+            Skill::Scripted(S::Grasp(s)) => SkillDef::Grasp(s),
+            Skill::Scripted(S::Orient(s)) => SkillDef::Orient(s),
+            Skill::Scripted(S::Recentre(s)) => SkillDef::Recentre(s),
+            Skill::Scripted(S::Realign(s)) => SkillDef::Realign(s),
+            Skill::Scripted(S::Put(s)) => SkillDef::Put(s),
+        }
+    }
 }
 
 impl Skill {
-    /// True for skills trained with SAC; grasp, orient, recentre, realign and put are scripted.
+    /// True for skills trained with SAC.
     pub fn is_learned(&self) -> bool {
-        // Exhaustive, so that a new kind must be classified here.
+        matches!(self, Skill::Learned(_))
+    }
+
+    /// The skill's `kind` as a config file names it.
+    pub fn kind(&self) -> &'static str {
+        use {LearnedSkill as L, ScriptedSkill as S};
         match self {
-            Skill::Reach(_) | Skill::Turn(_) | Skill::Align(_) | Skill::Assemble(_) | Skill::Staged(_) => true,
-            Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => false,
+            Skill::Learned(L::Reach(_)) => "reach",
+            Skill::Learned(L::Turn(_)) => "turn",
+            Skill::Learned(L::Align(_)) => "align",
+            Skill::Learned(L::Assemble(_)) => "assemble",
+            Skill::Learned(L::Staged(_)) => "staged",
+            Skill::Scripted(S::Grasp(_)) => "grasp",
+            Skill::Scripted(S::Orient(_)) => "orient",
+            Skill::Scripted(S::Recentre(_)) => "recentre",
+            Skill::Scripted(S::Realign(_)) => "realign",
+            Skill::Scripted(S::Put(_)) => "put",
         }
     }
 
     /// Whether the skill fits a scene, judged from one state of it: a learned skill needs the objects its
-    /// reward reads, the orientation needs the stack's two cubes, the recentring its target, the realign
-    /// the nut; grasp and put fit every scene.
+    /// reward reads; see [`ScriptedSkill::applies_to`] for the scripted ones.
     pub fn applies_to(&self, q: &Quantities) -> bool {
         match self {
-            Skill::Grasp(_) | Skill::Put(_) => true,
-            Skill::Orient(_) => matches!(q.objects, Objects::Stack { .. }),
-            Skill::Recentre(r) => reach_point(r.target, &r.offset, q).is_some(),
-            Skill::Realign(_) => matches!(q.objects, Objects::Nut { .. }),
-            _ => evaluate(self, q).is_some(),
+            Skill::Learned(l) => l.evaluate(q).is_some(),
+            Skill::Scripted(s) => s.applies_to(q),
         }
     }
 
@@ -216,41 +113,9 @@ impl Skill {
     /// # Errors
     /// A message naming the offending field.
     pub fn validate(&self) -> Result<(), String> {
-        let cost = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x <= 0.0), name, "must be finite and <= 0");
-        let thr = |name: &str, v: &[f64]| ok(v.iter().all(|x| x.is_finite() && *x > 0.0), name, "must be finite and > 0");
         match self {
-            Skill::Staged(s) => crate::end_to_end::validate(s),
-            Skill::Reach(s) => {
-                cost("k", &s.k)?;
-                cost("k_distance/k_tilt", &[s.k_distance, s.k_tilt])?;
-                thr("success_sq", &s.success_sq)?;
-                thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
-                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
-            }
-            Skill::Turn(s) => {
-                cost("k", &[s.k])?;
-                thr("success_sq", &[s.success_sq])?;
-                ok(s.target.is_finite(), "target", "must be finite")
-            }
-            Skill::Align(s) => {
-                cost("k_pitch/k_yaw", &[s.k_pitch, s.k_yaw])?;
-                thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])
-            }
-            Skill::Assemble(s) => {
-                cost("k/k_orientation/k_distance/k_tilt", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance, s.k_tilt])?;
-                thr("success_sq/symmetry", &[s.success_sq[0], s.success_sq[1], s.success_sq[2], s.symmetry])?;
-                thr("success_yaw/success_tilt/success_speed", &[s.success_yaw, s.success_tilt, s.success_speed].iter().flatten().copied().collect::<Vec<_>>())?;
-                if let Some(c) = &s.clearance {
-                    cost("clearance.k", &[c.k])?;
-                    thr("clearance.height/clearance.radius", &[c.height, c.radius])?;
-                }
-                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
-            }
-            Skill::Grasp(s) => s.validate(),
-            Skill::Orient(s) => s.validate(),
-            Skill::Recentre(s) => s.validate(),
-            Skill::Realign(s) => s.validate(),
-            Skill::Put(s) => s.validate(),
+            Skill::Learned(l) => l.validate(),
+            Skill::Scripted(s) => s.validate(),
         }
     }
 }
@@ -259,105 +124,11 @@ pub(crate) fn ok(cond: bool, field: &str, reason: &str) -> Result<(), String> {
     if cond { Ok(()) } else { Err(format!("{field} {reason}")) }
 }
 
-fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sq_errors(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [(a[0] - b[0]).powi(2), (a[1] - b[1]).powi(2), (a[2] - b[2]).powi(2)]
-}
-
-fn weighted(k: &[f64; 3], e2: &[f64; 3]) -> f64 {
-    k[0] * e2[0] + k[1] * e2[1] + k[2] * e2[2]
-}
-
-/// Euclidean distance from per-axis squared errors.
-fn distance(e2: &[f64; 3]) -> f64 {
-    (e2[0] + e2[1] + e2[2]).sqrt()
-}
-
-fn below(e2: &[f64; 3], thr: &[f64; 3]) -> bool {
-    (0..3).all(|i| e2[i] < thr[i])
-}
-
-/// The reach target point of the current state (target + offset), if the scene has it.
-pub fn reach_point(target: ReachTarget, offset: &[f64; 3], q: &Quantities) -> Option<[f64; 3]> {
-    let p = match (&q.objects, target) {
-        (Objects::Door { handle_pos, .. }, ReachTarget::DoorHandle) => *handle_pos,
-        (Objects::Stack { block, .. }, ReachTarget::Block) => block.pos,
-        (Objects::Stack { base, .. }, ReachTarget::BaseBlock) => base.pos,
-        (Objects::Nut { handle_pos, .. }, ReachTarget::NutHandle) => *handle_pos,
-        _ => return None,
-    };
-    Some(add(&p, offset))
-}
-
-/// Energy term r_e = w * sum |F_i| over the 8 actuator forces (Eq. 9, w = -0.00003).
-pub fn energy_reward(weight: f64, q: &Quantities) -> f64 {
-    weight * q.actuator_force_abs_sum
-}
-
-/// Task-specific part of the reward (without r_e) and the success flag of a learned skill.
-/// Returns `None` when the skill does not fit the task's objects (a config error caught at load).
+/// Task-specific part of the reward (without r_e) and the success flag of a learned skill; `None` for a
+/// scripted skill or a learned one that does not fit the task's objects (a config error caught at load).
 pub fn evaluate(skill: &Skill, q: &Quantities) -> Option<(f64, bool)> {
     match skill {
-        Skill::Staged(s) => crate::end_to_end::evaluate(s, q),
-        Skill::Reach(s) => {
-            let t = reach_point(s.target, &s.offset, q)?;
-            let e2 = sq_errors(&q.ee.pos, &t);
-            let linear = s.k_distance * distance(&e2);
-            let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
-            let still = s.success_speed.is_none_or(|max| q.ee.speed < max);
-            Some((weighted(&s.k, &e2) + linear + tilt, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still))
-        }
-        Skill::Turn(s) => {
-            let Objects::Door { hinge, latch, .. } = q.objects else { return None };
-            let theta = if s.angle == DoorAngle::Handle { latch } else { hinge };
-            let e2 = (theta - s.target).powi(2);
-            Some((s.k * e2, e2 < s.success_sq))
-        }
-        Skill::Align(s) => {
-            let [dpitch2, dyaw2] = align_errors_sq(q)?;
-            let r = s.k_pitch * dpitch2 + s.k_yaw * dyaw2;
-            Some((r, dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq))
-        }
-        Skill::Assemble(s) => {
-            let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
-            let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
-            let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
-            let linear = s.k_distance * distance(&e2);
-            let up = up_axis_cosine(&nut.quat);
-            let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
-            let level = s.success_tilt.is_none_or(|max| up > max.cos());
-            let still = s.success_speed.is_none_or(|max| nut_vel.iter().map(|v| v * v).sum::<f64>() < max * max);
-            let clear = s.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg_pos));
-            let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up) + clear;
-            Some((r, below(&e2, &s.success_sq) && square && level && still))
-        }
-        Skill::Grasp(_) | Skill::Orient(_) | Skill::Recentre(_) | Skill::Realign(_) | Skill::Put(_) => None,
+        Skill::Learned(l) => l.evaluate(q),
+        Skill::Scripted(_) => None,
     }
-}
-
-/// The squared pitch and yaw differences (rad^2) between the tool frame and the nut that align's reward and
-/// success read (Eq. 10, 18), the yaw modulo a half turn; `None` outside the nut scenes.
-pub fn align_errors_sq(q: &Quantities) -> Option<[f64; 2]> {
-    let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
-    Some([(q.ee.rpy[1] - nut_rpy[1]).powi(2), wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2)])
-}
-
-/// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,
-/// z): -R_zz.
-pub fn tool_down_cosine(quat: &[f64; 4]) -> f64 {
-    -up_axis_cosine(quat)
-}
-
-/// Cosine of the angle between a body's z axis and world +z, from its quaternion (w, x, y, z):
-/// R_zz = 1 - 2 (x^2 + y^2).
-pub fn up_axis_cosine(quat: &[f64; 4]) -> f64 {
-    1.0 - 2.0 * (quat[1] * quat[1] + quat[2] * quat[2])
-}
-
-/// An angle reduced modulo `period` to [-period/2, period/2).
-pub fn symmetric_angle(a: f64, period: f64) -> f64 {
-    (a + period / 2.0).rem_euclid(period) - period / 2.0
 }

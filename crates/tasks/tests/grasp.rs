@@ -1,6 +1,6 @@
 //! Scripted grasp-and-lift of cube A: joint-space P control toward damped-least-squares IK poses (test only).
 use mujoco_rs::prelude::*;
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 

@@ -2,7 +2,7 @@
 //! naming the stage that has it.
 use skillchain_tasks::chains::{default_chain, Retry, StageConfig};
 use skillchain_tasks::protocol::{check_paper_protocol, protocol_of, Protocol};
-use skillchain_tasks::skills::{RecentreSkill, ReachTarget, Skill};
+use skillchain_tasks::skills::{LearnedSkill, ReachTarget, RecentreSkill, ScriptedSkill, Skill};
 use skillchain_tasks::TaskKind;
 
 fn rejected_stage(task: TaskKind, chain: &[StageConfig]) -> String {
@@ -26,7 +26,7 @@ fn the_paper_chains_pass() {
 #[test]
 fn a_stage_outside_the_paper_chain_is_named() {
     let mut chain = default_chain(TaskKind::NutRound);
-    let recentre = Skill::Recentre(RecentreSkill { target: ReachTarget::NutHandle, offset: [0.0, 0.0, 0.1], steps: 20, kp: 1000.0, kd: 40.0 });
+    let recentre = Skill::Scripted(ScriptedSkill::Recentre(RecentreSkill { target: ReachTarget::NutHandle, offset: [0.0, 0.0, 0.1], steps: 20, kp: 1000.0, kd: 40.0 }));
     chain.insert(2, StageConfig { name: "recentre".into(), skill: recentre, ..chain[1].clone() });
     assert_eq!(rejected_stage(TaskKind::NutRound, &chain), "recentre");
     assert_eq!(protocol_of(TaskKind::NutRound, &chain), Protocol::Assisted);
@@ -58,11 +58,11 @@ fn continue_on_failure_is_rejected() {
 
 #[test]
 fn a_grasp_that_centres_or_lifts_by_ik_is_rejected() {
-    let centring = with_stage(TaskKind::Door, "grasp", |s| if let Skill::Grasp(g) = &mut s.skill { (g.centre_steps, g.centre_kp, g.centre_kd) = (10, 1000.0, 40.0) });
+    let centring = with_stage(TaskKind::Door, "grasp", |s| if let Skill::Scripted(ScriptedSkill::Grasp(g)) = &mut s.skill { (g.centre_steps, g.centre_kp, g.centre_kd) = (10, 1000.0, 40.0) });
     assert_eq!(rejected_stage(TaskKind::Door, &centring), "grasp");
-    let lifting = with_stage(TaskKind::NutSquare, "grasp", |s| if let Skill::Grasp(g) = &mut s.skill { (g.lift_steps, g.lift_distance, g.centre_kp) = (20, 0.04, 1000.0) });
+    let lifting = with_stage(TaskKind::NutSquare, "grasp", |s| if let Skill::Scripted(ScriptedSkill::Grasp(g)) = &mut s.skill { (g.lift_steps, g.lift_distance, g.centre_kp) = (20, 0.04, 1000.0) });
     assert_eq!(rejected_stage(TaskKind::NutSquare, &lifting), "grasp");
-    let settling = with_stage(TaskKind::Door, "grasp", |s| if let Skill::Grasp(g) = &mut s.skill { g.settle_steps = 5 });
+    let settling = with_stage(TaskKind::Door, "grasp", |s| if let Skill::Scripted(ScriptedSkill::Grasp(g)) = &mut s.skill { g.settle_steps = 5 });
     assert_eq!(check_paper_protocol(TaskKind::Door, &settling), Ok(()), "holding still with zero torque is no motion");
 }
 
@@ -76,16 +76,16 @@ fn a_put_that_lowers_levels_centres_or_holds_the_pose_is_rejected() {
         |p| (p.hold_kp, p.hold_kd) = (300.0, 20.0),
     ];
     for change in changes {
-        let chain = with_stage(TaskKind::NutRound, "put", |s| if let Skill::Put(p) = &mut s.skill { change(p) });
+        let chain = with_stage(TaskKind::NutRound, "put", |s| if let Skill::Scripted(ScriptedSkill::Put(p)) = &mut s.skill { change(p) });
         assert_eq!(rejected_stage(TaskKind::NutRound, &chain), "put");
     }
-    let settling = with_stage(TaskKind::Stack, "put", |s| if let Skill::Put(p) = &mut s.skill { p.settle_steps = 5 });
+    let settling = with_stage(TaskKind::Stack, "put", |s| if let Skill::Scripted(ScriptedSkill::Put(p)) = &mut s.skill { p.settle_steps = 5 });
     assert_eq!(check_paper_protocol(TaskKind::Stack, &settling), Ok(()));
 }
 
 #[test]
 fn an_assembly_whose_box_is_off_the_peg_is_rejected() {
-    let chain = with_stage(TaskKind::NutRound, "assemble", |s| if let Skill::Assemble(a) = &mut s.skill { a.offset = [0.0, 0.0, 0.06] });
+    let chain = with_stage(TaskKind::NutRound, "assemble", |s| if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s.skill { a.offset = [0.0, 0.0, 0.06] });
     let err = check_paper_protocol(TaskKind::NutRound, &chain).unwrap_err();
     assert_eq!(err.stage, "assemble");
     assert!(err.reason.contains("peg"), "{err}");

@@ -1,6 +1,5 @@
 //! Scene-level physics and observation checks for the four tasks.
-use skillchain_tasks::objects::ObjectHandles;
-use skillchain_tasks::observation::layout;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::quantities::Objects;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 use std::f64::consts::PI;
@@ -39,7 +38,7 @@ fn observation_sizes_match_table_1() {
 fn observation_layout_slices_hold_the_named_quantities() {
     let env = env(TaskKind::Door);
     let obs = env.observation();
-    let l = layout(TaskKind::Door);
+    let l = TaskKind::Door.obs_layout();
     let q = env.quantities();
     let Objects::Door { handle_pos, hinge, latch, .. } = q.objects else { panic!("door objects") };
     let p_ee = &obs[l.range("p_ee").unwrap()];
@@ -221,7 +220,7 @@ fn difference_scale_multiplies_only_the_difference_fields() {
     let mut scaled_env = TaskEnv::new(TaskKind::Stack, EnvConfig { difference_scale: 10.0, ..EnvConfig::default() }).unwrap();
     scaled_env.reset(7);
     let scaled = scaled_env.observation();
-    let l = layout(TaskKind::Stack);
+    let l = TaskKind::Stack.obs_layout();
     for name in ["ee_minus_block", "ee_minus_base", "block_minus_base"] {
         for i in l.range(name).unwrap() {
             assert!((scaled[i] - 10.0 * plain[i]).abs() < 1e-5, "{name}[{i}]: {} vs 10 x {}", scaled[i], plain[i]);
@@ -231,5 +230,23 @@ fn difference_scale_multiplies_only_the_difference_fields() {
         for i in l.range(name).unwrap() {
             assert_eq!(scaled[i], plain[i], "{name} must not be scaled");
         }
+    }
+}
+
+#[test]
+fn every_task_module_registers_a_scene_a_layout_and_a_chain_that_fit_each_other() {
+    for task in TaskKind::ALL {
+        let spec = task.spec();
+        assert_eq!(spec.name.parse::<TaskKind>().unwrap(), task);
+        assert!(skillchain_tasks::task::TASK_FILES.iter().any(|(file, _)| *file == task.scene_file()), "{task}");
+        let env = env(task);
+        assert_eq!(env.observation().len(), task.obs_dim(), "{task}");
+        let q = env.quantities();
+        for stage in task.default_chain() {
+            assert!(stage.skill.applies_to(&q), "{task} {}", stage.name);
+        }
+        let point = q.objects.grasp_point();
+        assert!(point.iter().all(|v| v.is_finite()), "{task}");
+        assert_eq!(q.objects.placed_object().is_some(), task != TaskKind::Door, "{task}");
     }
 }

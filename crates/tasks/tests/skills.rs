@@ -2,7 +2,7 @@
 use approx::assert_relative_eq;
 use skillchain_tasks::chains::default_chain;
 use skillchain_tasks::quantities::{EndEffector, Objects, Pose, Quantities};
-use skillchain_tasks::skills::{energy_reward, evaluate, fingers_across_turn, put_success, OrientSkill, Skill};
+use skillchain_tasks::skills::{energy_reward, evaluate, fingers_across_turn, put_success, LearnedSkill, OrientSkill, ScriptedSkill, Skill};
 use skillchain_tasks::TaskKind;
 use std::f64::consts::PI;
 
@@ -56,14 +56,14 @@ fn door_reach_reward_and_success_eq9_eq12() {
 #[test]
 fn reach_linear_distance_term_adds_k_distance_times_euclidean_error() {
     let mut s = skill(TaskKind::Door, "reach");
-    if let Skill::Reach(r) = &mut s {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
         r.k_distance = -1.5;
     }
     // |(0.1, 0.2, -0.05) - 0| = sqrt(0.0525); quadratic part -0.095 as in Eq. 9 above.
     let (r, _) = evaluate(&s, &door_q([0.0; 3], [0.1, 0.2, -0.05], 0.0, 0.0)).unwrap();
     assert_relative_eq!(r, -0.095 - 1.5 * 0.0525f64.sqrt(), epsilon = 1e-12);
     assert!(s.validate().is_ok());
-    if let Skill::Reach(r) = &mut s {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
         r.k_distance = 0.5;
     }
     assert!(s.validate().unwrap_err().contains("k_distance"), "a positive weight would reward distance");
@@ -72,7 +72,7 @@ fn reach_linear_distance_term_adds_k_distance_times_euclidean_error() {
 #[test]
 fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
     let mut s = skill(TaskKind::Stack, "reach");
-    if let Skill::Reach(r) = &mut s {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
         r.k_tilt = -2.0;
     }
     let stack_q = |quat: [f64; 4]| Quantities {
@@ -96,7 +96,7 @@ fn reach_tilt_term_is_k_tilt_times_one_minus_cos_tilt() {
 #[test]
 fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
     let mut s = skill(TaskKind::Stack, "reach");
-    if let Skill::Reach(r) = &mut s {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
         r.success_speed = Some(0.05);
     }
     let q = |speed: f64| Quantities {
@@ -108,7 +108,7 @@ fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
     };
     assert!(evaluate(&s, &q(0.049)).unwrap().1, "in the box and slow");
     assert!(!evaluate(&s, &q(0.051)).unwrap().1, "in the box but moving");
-    if let Skill::Reach(r) = &mut s {
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
         r.success_speed = Some(0.0);
     }
     assert!(s.validate().unwrap_err().contains("success_speed"));
@@ -150,7 +150,7 @@ fn assembly_reward_and_success_eq11_eq20() {
     assert_relative_eq!(r, -2e-4 - 2e-4 - 1e-4, epsilon = 1e-12);
     assert!(ok);
     assert!(!evaluate(&s, &nut_q([0.0; 3], [0.242, 0.10, 0.85], 0.0)).unwrap().1, "(0.012)^2 > 1.25e-4");
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.k_orientation = -1.0;
     }
     let (r2, _) = evaluate(&s, &q).unwrap();
@@ -160,7 +160,7 @@ fn assembly_reward_and_success_eq11_eq20() {
 #[test]
 fn assembly_linear_cost_and_yaw_success_extensions() {
     let mut s = skill(TaskKind::NutSquare, "assemble");
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.offset = [0.0, 0.0, 0.14];
         a.k_distance = -1.0;
         a.success_yaw = Some(0.15);
@@ -178,7 +178,7 @@ fn assembly_linear_cost_and_yaw_success_extensions() {
 #[test]
 fn assembly_nut_tilt_cost_and_level_success_extensions() {
     let mut s = skill(TaskKind::NutRound, "assemble");
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.k_tilt = -2.0;
         a.success_tilt = Some(0.3);
     }
@@ -196,7 +196,7 @@ fn assembly_nut_tilt_cost_and_level_success_extensions() {
     assert!(ok);
     assert!(!tilted(0.4).1, "0.4 rad > 0.3");
     assert_relative_eq!(tilted(0.0).0, 0.0, epsilon = 1e-15);
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.success_speed = Some(0.03);
     }
     let moving = |v: [f64; 3]| {
@@ -223,7 +223,7 @@ fn stacked_put_check() {
         grasping,
         actuator_force_abs_sum: 0.0,
     };
-    let Skill::Put(p) = &s else { panic!() };
+    let Skill::Scripted(ScriptedSkill::Put(p)) = &s else { panic!() };
     assert!(put_success(p, &stacked(0.005, 0.001, false), 0.8, (0.02, 0.025)));
     assert!(!put_success(p, &stacked(0.005, 0.001, true), 0.8, (0.02, 0.025)), "still held");
     assert!(!put_success(p, &stacked(0.03, 0.0, false), 0.8, (0.02, 0.025)), "off the base");
@@ -260,11 +260,11 @@ fn finger_orientation_turn_squares_the_fingers_to_the_line_between_the_cubes() {
 #[test]
 fn finger_orientation_is_validated_and_fits_only_the_stack() {
     let orient = OrientSkill { steps: 20, kp: 1000.0, kd: 40.0, joint_margin: 0.1 };
-    assert!(Skill::Orient(orient.clone()).validate().is_ok());
-    assert!(Skill::Orient(OrientSkill { steps: 0, ..orient.clone() }).validate().unwrap_err().contains("steps"));
-    assert!(Skill::Orient(OrientSkill { kp: 0.0, ..orient.clone() }).validate().unwrap_err().contains("kp"));
-    assert!(Skill::Orient(OrientSkill { joint_margin: f64::NAN, ..orient.clone() }).validate().unwrap_err().contains("joint_margin"));
-    let skill = Skill::Orient(orient);
+    assert!(Skill::Scripted(ScriptedSkill::Orient(orient.clone())).validate().is_ok());
+    assert!(Skill::Scripted(ScriptedSkill::Orient(OrientSkill { steps: 0, ..orient.clone() })).validate().unwrap_err().contains("steps"));
+    assert!(Skill::Scripted(ScriptedSkill::Orient(OrientSkill { kp: 0.0, ..orient.clone() })).validate().unwrap_err().contains("kp"));
+    assert!(Skill::Scripted(ScriptedSkill::Orient(OrientSkill { joint_margin: f64::NAN, ..orient.clone() })).validate().unwrap_err().contains("joint_margin"));
+    let skill = Skill::Scripted(ScriptedSkill::Orient(orient));
     assert!(!skill.is_learned());
     assert!(skill.applies_to(&stack_q([0.0; 3], [0.1, 0.0, 0.0])));
     assert!(!skill.applies_to(&nut_q([0.0; 3], [0.0; 3], 0.0)));
@@ -274,7 +274,7 @@ fn finger_orientation_is_validated_and_fits_only_the_stack() {
 fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
     use skillchain_tasks::skills::Clearance;
     let mut s = skill(TaskKind::NutRound, "assemble");
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.clearance = Some(Clearance { k: -1.0, height: 0.12, radius: 0.01 });
     }
     // Peg origin (0.23, 0.10, 0.85): clearance height 0.97. A nut 0.2 m off in x at z = 0.87 is 0.1 m
@@ -292,7 +292,7 @@ fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
     let (outside, _) = evaluate(&s, &nut_q([0.0; 3], [0.241, 0.10, 0.90], 0.0)).unwrap();
     let (inside, _) = evaluate(&s, &nut_q([0.0; 3], [0.239, 0.10, 0.90], 0.0)).unwrap();
     assert!(inside > outside, "{inside} > {outside}");
-    if let Skill::Assemble(a) = &mut s {
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
         a.clearance = Some(Clearance { k: 1.0, height: 0.12, radius: 0.01 });
     }
     assert!(s.validate().unwrap_err().contains("clearance.k"));
@@ -320,7 +320,28 @@ fn hand_over_facts_measure_the_end_state_against_the_stage_target() {
 
 fn reach_offset_z(s: &Skill) -> f64 {
     match s {
-        Skill::Reach(r) => r.offset[2],
+        Skill::Learned(LearnedSkill::Reach(r)) => r.offset[2],
         _ => 0.0,
     }
+}
+
+#[test]
+fn every_skill_kind_is_learned_or_scripted_by_its_type_and_round_trips_through_its_config_form() {
+    let learned_kinds = ["reach", "turn", "align", "assemble", "staged"];
+    let mut seen = std::collections::BTreeSet::new();
+    let chains = TaskKind::ALL.into_iter().flat_map(default_chain);
+    let extra = [
+        Skill::Scripted(ScriptedSkill::Orient(OrientSkill { steps: 5, kp: 100.0, kd: 10.0, joint_margin: 0.1 })),
+        Skill::Learned(LearnedSkill::Staged(skillchain_tasks::end_to_end::StagedReward::Door(Default::default()))),
+    ];
+    for skill in chains.map(|s| s.skill).chain(extra) {
+        let value = serde_json::to_value(&skill).unwrap();
+        assert_eq!(value["kind"], skill.kind(), "{skill:?}");
+        assert_eq!(skill.is_learned(), learned_kinds.contains(&skill.kind()), "{}", skill.kind());
+        assert_eq!(serde_json::from_value::<Skill>(value).unwrap(), skill);
+        seen.insert(skill.kind());
+    }
+    assert_eq!(seen.len(), 8, "the default chains and the extras cover eight kinds: {seen:?}");
+    let err = serde_json::from_value::<Skill>(serde_json::json!({"kind": "wave"})).unwrap_err().to_string();
+    assert!(err.contains("unknown variant `wave`") && err.contains("reach") && err.contains("put"), "{err}");
 }

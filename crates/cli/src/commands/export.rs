@@ -2,7 +2,7 @@
 use anyhow::Context;
 use clap::Args;
 use skillchain_sim::assets::export_scene;
-use skillchain_tasks::scenes::TASK_FILES;
+use skillchain_tasks::task::TASK_FILES;
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
 

@@ -1,10 +1,10 @@
 //! Scene set-ups shared by the pipeline tests.
-use skillchain_tasks::objects::ObjectHandles;
+use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 
 /// The stack scene at reset seed 3 with cube A (4 cm) floating level between the half-open fingers at the
 /// reset pose, each pad 1 mm from it; also returns cube A's handles.
-pub fn cube_between_the_fingers() -> (TaskEnv, skillchain_tasks::objects::StackHandles) {
+pub fn cube_between_the_fingers() -> (TaskEnv, skillchain_tasks::task::StackHandles) {
     let mut env = TaskEnv::new(TaskKind::Stack, EnvConfig::default()).unwrap();
     env.reset(3);
     env.sim_mut().set_gripper(0.021);

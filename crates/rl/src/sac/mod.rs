@@ -1,14 +1,13 @@
 //! The Soft Actor-Critic agent (Haarnoja et al. 2018, SAC-v2 with automatic temperature).
 
+pub(crate) mod acting;
 mod losses;
 mod shards;
 pub mod squash;
 #[cfg(test)]
 mod tests;
 
-use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 use crate::adam::{Adam, AdamParams};
@@ -16,8 +15,9 @@ use crate::buffer::Batch;
 use crate::config::{EntropyCoef, SacConfig};
 use crate::error::SacError;
 use crate::mlp::{Mlp, MlpCache, MlpShape};
-use crate::policy::ActBuffers;
 use crate::rng::{stream, Stream};
+use acting::ActBuffers;
+pub(crate) use acting::fill_normal;
 use squash::{LogStdBounds, PolicySample};
 
 /// Diagnostics of one gradient update.
@@ -367,9 +367,3 @@ impl Sac {
     }
 }
 
-/// Fills `out` with standard-normal samples.
-pub(crate) fn fill_normal(rng: &mut ChaCha8Rng, out: &mut [f32]) {
-    for x in out {
-        *x = rng.sample(StandardNormal);
-    }
-}
