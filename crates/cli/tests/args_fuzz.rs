@@ -17,11 +17,13 @@ fn bad_number() -> impl Strategy<Value = String> {
     ]
 }
 
+/// A command with one bad or edge-case number and an output path no one can create (below a file, so
+/// that even root fails): a valid `--seed 0` must still end with an error, not a training run.
 fn command() -> impl Strategy<Value = Vec<String>> {
     let task = prop_oneof![Just("door"), Just("stack"), Just("nut-round"), Just("Door"), Just("nuts"), Just("")].prop_map(String::from);
     let flag = prop_oneof![Just("--episodes"), Just("--trials"), Just("--frame-every"), Just("--steps"), Just("--seed"), Just("--width"), Just("--threads")].prop_map(String::from);
     let sub = prop_oneof![Just("eval"), Just("render"), Just("train"), Just("tasks"), Just("export-xml")].prop_map(String::from);
-    (sub, task, flag, bad_number()).prop_map(|(sub, task, flag, n)| vec![sub, task, flag, n, "--out".into(), "/nonexistent-dir/x".into()])
+    (sub, task, flag, bad_number()).prop_map(|(sub, task, flag, n)| vec![sub, task, flag, n, "--out".into(), "/dev/null/x".into()])
 }
 
 proptest! {

@@ -30,6 +30,11 @@ fn train(config: &str, out: &Path, episodes: &str, resume: bool) {
     assert!(ok, "train failed: {stdout}\n{stderr}");
 }
 
+/// A `train.csv` row without its wall-clock column (`wall_s`, the 13th), the one field a rerun changes.
+fn without_wall_clock(row: &str) -> String {
+    row.split(',').enumerate().filter(|(i, _)| *i != 12).map(|(_, f)| f).collect::<Vec<_>>().join(",")
+}
+
 fn csv_rows(dir: &Path) -> Vec<String> {
     std::fs::read_to_string(dir.join("reach/train.csv")).unwrap().lines().skip(1).map(String::from).collect()
 }
@@ -45,6 +50,15 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
     let last: Vec<&str> = rows[5].split(',').collect();
     assert_eq!(last[1], "240", "6 episodes x 40 steps");
     assert!(last[6].parse::<f64>().unwrap() > 0.0, "critic loss logged: updates ran");
+    // Every reward term is named, and an episode's terms sum to its return.
+    let text = std::fs::read_to_string(run_dir.join("reach/train.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header[13..], ["r_position", "r_distance", "r_tilt", "r_energy", "r_success_bonus", "r_object_lost"]);
+    for row in &rows {
+        let f: Vec<f64> = row.split(',').map(|v| v.parse().unwrap()).collect();
+        let terms: f64 = f[13..].iter().sum();
+        assert!((terms - f[3]).abs() < 1e-4 * (1.0 + f[3].abs()), "terms {terms} vs return {}: {row}", f[3]);
+    }
     for f in ["reach/policy.safetensors", "reach/reward.png", "reach/summary.json", "config.toml", "run.json"] {
         assert!(run_dir.join(f).exists(), "missing {f}");
     }
@@ -98,7 +112,7 @@ fn resumed_training_equals_uninterrupted_training_bit_for_bit() {
     train(&config, &split, "6", true);
     let policy = |d: &Path| std::fs::read(d.join("reach/policy.safetensors")).unwrap();
     assert_eq!(policy(&whole), policy(&split), "resumed policy differs from the uninterrupted one");
-    let strip_wall = |rows: Vec<String>| rows.into_iter().map(|r| r.rsplit_once(',').unwrap().0.to_string()).collect::<Vec<_>>();
+    let strip_wall = |rows: Vec<String>| rows.iter().map(|r| without_wall_clock(r)).collect::<Vec<_>>();
     assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
 }
 
@@ -264,7 +278,7 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
     };
     let rows = |dir: &Path| -> Vec<String> {
         let text = std::fs::read_to_string(dir.join("reach-again/train.csv")).unwrap();
-        text.lines().skip(1).map(|r| r.rsplit_once(',').unwrap().0.to_string()).collect()
+        text.lines().skip(1).map(without_wall_clock).collect()
     };
     let (plain, whole, split) = (tmp.path().join("plain"), tmp.path().join("whole"), tmp.path().join("split"));
     let stage_run = |config: &str, dir: &Path, episodes: &str, resume: bool| run_stage("reach-again", config, dir, episodes, resume);

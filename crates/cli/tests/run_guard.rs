@@ -161,7 +161,7 @@ fn a_learner_larger_than_the_memory_is_refused_before_any_file_is_written() {
 /// `train.csv` without its wall-clock column.
 fn rows_without_wall_clock(run: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(run.join("reach").join("train.csv")).unwrap();
-    text.lines().map(|l| l.rsplit_once(',').map_or(l, |(rest, _)| rest).to_string()).collect()
+    text.lines().map(|l| l.split(',').enumerate().filter(|(i, _)| *i != 12).map(|(_, f)| f).collect::<Vec<_>>().join(",")).collect()
 }
 
 #[test]

@@ -9,6 +9,12 @@ use std::path::Path;
 pub const CSV_HEADER: &str =
     "episode,env_steps,length,return,success,unstable,critic_loss,actor_loss,alpha,q_mean,moving_return,success_rate,wall_s";
 
+/// Columns of `CSV_HEADER`; the reward terms follow them.
+const BASE_COLUMNS: usize = 13;
+
+/// Prefix of a reward term's column.
+const TERM_PREFIX: &str = "r_";
+
 /// One finished training episode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeLog {
@@ -28,11 +34,15 @@ pub struct EpisodeLog {
     pub success_rate: f64,
     /// Wall-clock seconds since the stage's training started (summed over resumes).
     pub wall_s: f64,
+    /// The episode's sum of each reward term (`r_<name>` columns after `wall_s`): the skill's own terms
+    /// (`LearnedSkill::term_names`), then `energy` (r_e), `success_bonus` and `object_lost`. Empty in logs
+    /// written before the terms were logged.
+    pub terms: Vec<(String, f64)>,
 }
 
 impl EpisodeLog {
     /// Builds the row of a finished episode.
-    pub fn new(s: &EpisodeSummary, facts: EpisodeFacts, stats: &MovingStats, wall_s: f64) -> Self {
+    pub fn new(s: &EpisodeSummary, facts: EpisodeFacts, stats: &MovingStats, wall_s: f64, terms: Vec<(String, f64)>) -> Self {
         let u = s.last_update.unwrap_or_default();
         Self {
             episode: s.episode,
@@ -48,22 +58,28 @@ impl EpisodeLog {
             moving_return: stats.mean_return(),
             success_rate: stats.success_rate(),
             wall_s,
+            terms,
         }
     }
 
     fn to_csv(&self) -> String {
-        format!(
+        let mut line = format!(
             // The return is written exactly (shortest round-trip form): resume rebuilds the moving averages
             // from it, and must get the same numbers as the uninterrupted run.
             "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.2}",
             self.episode, self.env_steps, self.length, self.episode_return, u8::from(self.success), u8::from(self.unstable),
             self.critic_loss, self.actor_loss, self.alpha, self.q_mean, self.moving_return, self.success_rate, self.wall_s
-        )
+        );
+        for (_, v) in &self.terms {
+            line.push_str(&format!(",{v:.6}"));
+        }
+        line
     }
 
-    fn from_csv(line: &str) -> Option<Self> {
+    /// Parses a row under a header whose term columns are `term_names`.
+    fn from_csv(line: &str, term_names: &[String]) -> Option<Self> {
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 13 {
+        if f.len() != BASE_COLUMNS + term_names.len() {
             return None;
         }
         let num = |i: usize| f[i].parse::<f64>().ok();
@@ -81,6 +97,7 @@ impl EpisodeLog {
             moving_return: num(10)?,
             success_rate: num(11)?,
             wall_s: num(12)?,
+            terms: term_names.iter().enumerate().map(|(k, n)| Some((n.clone(), num(BASE_COLUMNS + k)?))).collect::<Option<_>>()?,
         })
     }
 }
@@ -141,6 +158,9 @@ impl MovingStats {
 pub fn write_csv(path: &Path, rows: &[EpisodeLog]) -> Result<(), StoreError> {
     let mut text = String::with_capacity(96 * (rows.len() + 1));
     text.push_str(CSV_HEADER);
+    for (name, _) in rows.first().map_or(&[][..], |r| &r.terms[..]) {
+        text.push_str(&format!(",{TERM_PREFIX}{name}"));
+    }
     text.push('\n');
     for r in rows {
         text.push_str(&r.to_csv());
@@ -155,5 +175,8 @@ pub fn write_csv(path: &Path, rows: &[EpisodeLog]) -> Result<(), StoreError> {
 /// I/O errors.
 pub fn read_csv(path: &Path) -> Result<Vec<EpisodeLog>, StoreError> {
     let text = std::fs::read_to_string(path).map_err(|source| StoreError::Io { path: path.to_path_buf(), source })?;
-    Ok(text.lines().skip(1).filter_map(EpisodeLog::from_csv).collect())
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let term_names: Vec<String> = header.split(',').skip(BASE_COLUMNS).map(|c| c.strip_prefix(TERM_PREFIX).unwrap_or(c).to_string()).collect();
+    Ok(lines.filter_map(|l| EpisodeLog::from_csv(l, &term_names)).collect())
 }

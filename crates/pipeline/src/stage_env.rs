@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use skillchain_rl::{Env, StepResult};
 use skillchain_sim::SimError;
 use skillchain_tasks::chains::{GripperMode, StageConfig};
-use skillchain_tasks::skills::{energy_reward, evaluate};
+use skillchain_tasks::skills::{energy_reward, evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
 /// Per-episode facts the training loop logs.
@@ -50,7 +50,17 @@ pub struct StageEnv {
     pub last_episode: EpisodeFacts,
     /// Episodes cut by physics blow-ups so far.
     pub unstable_episodes: u64,
+    /// The reward terms' names (the skill's, then `STAGE_TERMS`), this step's values and this episode's
+    /// sums, and the last finished episode's sums.
+    term_names: Vec<&'static str>,
+    step_terms: Vec<f64>,
+    term_sums: Vec<f64>,
+    last_terms: Vec<f64>,
 }
+
+/// The terms every stage's reward adds to its skill's own: r_e (Eq. 9), the success bonus and the
+/// object-lost penalty.
+const STAGE_TERMS: [&str; 3] = ["energy", "success_bonus", "object_lost"];
 
 impl StageEnv {
     /// Wraps `env` for `stage`. An empty pool means fresh randomised resets.
@@ -65,6 +75,35 @@ impl StageEnv {
             off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,
             grasp_can_be_lost: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
+            term_names: Vec::new(), step_terms: Vec::new(), term_sums: Vec::new(), last_terms: Vec::new(),
+        }
+        .with_terms()
+    }
+
+    fn with_terms(mut self) -> Self {
+        let skill_terms = match &self.stage.skill {
+            Skill::Learned(l) => l.term_names(),
+            Skill::Scripted(_) => &[],
+        };
+        self.term_names = skill_terms.iter().chain(&STAGE_TERMS).copied().collect();
+        self.step_terms = vec![0.0; self.term_names.len()];
+        self.term_sums = vec![0.0; self.term_names.len()];
+        self
+    }
+
+    /// The last finished episode's sum of each reward term, named.
+    pub fn last_episode_terms(&self) -> Vec<(String, f64)> {
+        self.term_names.iter().zip(&self.last_terms).map(|(n, v)| ((*n).to_string(), *v)).collect()
+    }
+
+    fn add_terms(&mut self, q: &skillchain_tasks::Quantities, stage_terms: [f64; 3]) {
+        let n = self.term_names.len() - STAGE_TERMS.len();
+        if let Skill::Learned(l) = &self.stage.skill {
+            l.terms(q, &mut self.step_terms[..n]);
+        }
+        self.step_terms[n..].copy_from_slice(&stage_terms);
+        for (sum, t) in self.term_sums.iter_mut().zip(&self.step_terms) {
+            *sum += t;
         }
     }
 
@@ -105,6 +144,7 @@ impl StageEnv {
 
     fn end_episode(&mut self) {
         self.last_episode = self.current;
+        self.last_terms.clone_from(&self.term_sums);
     }
 }
 
@@ -130,6 +170,7 @@ impl Env for StageEnv {
         }
         self.t = 0;
         self.current = EpisodeFacts::default();
+        self.term_sums.fill(0.0);
         let q = self.env.quantities();
         self.grasp_can_be_lost = self.grasp_lost_limit > 0 && self.stage.gripper == GripperMode::Closed && q.grasping;
         self.ungrasped_steps = 0;
@@ -160,7 +201,9 @@ impl Env for StageEnv {
         let bonus = if success && !self.current.success { self.success_bonus } else { 0.0 };
         let lost = (self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack)) || self.grasp_lost(q.grasping);
         let penalty = if lost { self.object_lost_penalty } else { 0.0 };
-        let reward = task_reward + energy_reward(self.energy_weight, &q) + bonus + penalty;
+        let energy = energy_reward(self.energy_weight, &q);
+        let reward = task_reward + energy + bonus + penalty;
+        self.add_terms(&q, [energy, bonus, penalty]);
         self.env.observe_into(&q, &mut self.obs);
         self.current.success = success && !lost;
         self.current.object_lost = lost;

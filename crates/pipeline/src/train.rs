@@ -157,7 +157,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         let Some(summary) = trainer.step(&mut senv)? else { continue };
         let facts = senv.last_episode;
         stats.push(summary.episode_return, facts.success);
-        let log = EpisodeLog::new(&summary, facts, &stats, wall_before + clock.elapsed().as_secs_f64());
+        let log = EpisodeLog::new(&summary, facts, &stats, wall_before + clock.elapsed().as_secs_f64(), senv.last_episode_terms());
         progress(&log, &stats);
         rows.push(log);
         if steps_to_bar.is_none() && stats.full() && reached_bar(stats.success_rate()) {

@@ -219,6 +219,47 @@ impl LearnedSkill {
         }
     }
 
+    /// The names of the reward's terms, in the order [`LearnedSkill::terms`] writes them (`train.csv` logs
+    /// each episode's sums as `r_<name>`): reach `position` (Eq. 9's quadratic), `distance`, `tilt`; turn
+    /// `angle` (Table 3); align `pitch`, `yaw` (Eq. 10); assemble `position` (Eq. 11), `orientation`,
+    /// `distance`, `tilt`, `clearance`; the end-to-end stage `staged`. Shaping terms whose weight is 0 are 0.
+    pub fn term_names(&self) -> &'static [&'static str] {
+        match self {
+            LearnedSkill::Reach(_) => &["position", "distance", "tilt"],
+            LearnedSkill::Turn(_) => &["angle"],
+            LearnedSkill::Align(_) => &["pitch", "yaw"],
+            LearnedSkill::Assemble(_) => &["position", "orientation", "distance", "tilt", "clearance"],
+            LearnedSkill::Staged(_) => &["staged"],
+        }
+    }
+
+    /// Writes the reward's terms in the state `q` into `out` (length `term_names().len()`); they sum to
+    /// [`LearnedSkill::evaluate`]'s reward up to rounding. Writes zeros where the skill does not fit `q`.
+    pub fn terms(&self, q: &Quantities, out: &mut [f64]) {
+        out.fill(0.0);
+        let Some((total, _)) = self.evaluate(q) else { return };
+        match self {
+            LearnedSkill::Reach(s) => {
+                let Some(t) = reach_point(s.target, &s.offset, q) else { return };
+                let e2 = sq_errors(&q.ee.pos, &t);
+                out.copy_from_slice(&[weighted(&s.k, &e2), s.k_distance * distance(&e2), s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat))]);
+            }
+            LearnedSkill::Align(s) => {
+                let Some([dpitch2, dyaw2]) = align_errors_sq(q) else { return };
+                out.copy_from_slice(&[s.k_pitch * dpitch2, s.k_yaw * dyaw2]);
+            }
+            LearnedSkill::Assemble(s) => {
+                let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
+                let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
+                let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
+                let clear = s.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg_pos));
+                let tilt = s.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
+                out.copy_from_slice(&[weighted(&s.k, &e2), s.k_orientation * dyaw * dyaw, s.k_distance * distance(&e2), tilt, clear]);
+            }
+            LearnedSkill::Turn(_) | LearnedSkill::Staged(_) => out[0] = total,
+        }
+    }
+
     /// Task-specific part of the reward (without r_e) and the success flag. Returns `None` when the skill
     /// does not fit the task's objects (a config error caught at load).
     pub fn evaluate(&self, q: &Quantities) -> Option<(f64, bool)> {

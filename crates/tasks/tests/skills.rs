@@ -345,3 +345,36 @@ fn every_skill_kind_is_learned_or_scripted_by_its_type_and_round_trips_through_i
     let err = serde_json::from_value::<Skill>(serde_json::json!({"kind": "wave"})).unwrap_err().to_string();
     assert!(err.contains("unknown variant `wave`") && err.contains("reach") && err.contains("put"), "{err}");
 }
+
+#[test]
+fn reward_terms_are_the_named_parts_of_the_reward_and_sum_to_it() {
+    let mut s = skill(TaskKind::Door, "reach");
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
+        r.k_distance = -1.5;
+    }
+    let Skill::Learned(l) = &s else { panic!("reach is learned") };
+    assert_eq!(l.term_names(), ["position", "distance", "tilt"]);
+    let q = door_q([0.0; 3], [0.1, 0.2, -0.05], 0.0, 0.0);
+    let mut terms = [f64::NAN; 3];
+    l.terms(&q, &mut terms);
+    // Eq. 9's quadratic -0.095 (above), the linear -1.5 |P_e|, and no tilt cost (weight 0).
+    assert_relative_eq!(terms[0], -0.095, epsilon = 1e-12);
+    assert_relative_eq!(terms[1], -1.5 * 0.0525f64.sqrt(), epsilon = 1e-12);
+    assert_eq!(terms[2], 0.0);
+    assert_relative_eq!(terms.iter().sum::<f64>(), evaluate(&s, &q).unwrap().0, epsilon = 1e-12);
+
+    let mut a = skill(TaskKind::NutRound, "assemble");
+    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut a {
+        x.clearance = Some(skillchain_tasks::skills::Clearance { k: -2.0, height: 0.13, radius: 0.01 });
+        x.k_orientation = -1.0;
+    }
+    let Skill::Learned(l) = &a else { panic!("assemble is learned") };
+    // Nut 10 cm beside the peg, 5 cm above its origin: clearance -2 * (0.13 - 0.05) = -0.16.
+    let q = nut_q([0.0; 3], [0.33, 0.10, 0.90], 0.5);
+    let mut terms = [f64::NAN; 5];
+    l.terms(&q, &mut terms);
+    assert_relative_eq!(terms[0], -2.0 * 0.01 - 1.0 * 0.0025, epsilon = 1e-12);
+    assert_relative_eq!(terms[1], -0.25, epsilon = 1e-12);
+    assert_relative_eq!(terms[4], -0.16, epsilon = 1e-12);
+    assert_relative_eq!(terms.iter().sum::<f64>(), evaluate(&a, &q).unwrap().0, epsilon = 1e-12);
+}
