@@ -64,6 +64,20 @@ pub struct ReachSkill {
     /// the hand still moves lands beside cube B).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub success_speed: Option<f64>,
+    /// Weight of an added cost `k_held_xy * d`, d = horizontal distance from the held object to where it is
+    /// placed (cube A's centre to cube B's axis), m (our extension; default 0 = the paper's Eq. 9, which
+    /// measures the grip site only). A cube held off-centre in the grasp hands over beside cube B even with
+    /// the grip site in Eq. 16's box.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub k_held_xy: f64,
+    /// Success also requires that distance below this, m (our extension; default none = Eq. 16, the grip
+    /// site only): stricter than the paper's criterion, for a put that only opens the gripper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_held_xy: Option<f64>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
@@ -195,6 +209,8 @@ impl LearnedSkill {
                 cost("k_distance/k_tilt", &[s.k_distance, s.k_tilt])?;
                 thr("success_sq", &s.success_sq)?;
                 thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
+                cost("k_held_xy", &[s.k_held_xy])?;
+                thr("success_held_xy", &s.success_held_xy.into_iter().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
             LearnedSkill::Turn(s) => {
@@ -220,12 +236,12 @@ impl LearnedSkill {
     }
 
     /// The names of the reward's terms, in the order [`LearnedSkill::terms`] writes them (`train.csv` logs
-    /// each episode's sums as `r_<name>`): reach `position` (Eq. 9's quadratic), `distance`, `tilt`; turn
+    /// each episode's sums as `r_<name>`): reach `position` (Eq. 9's quadratic), `distance`, `tilt`, `held_xy`; turn
     /// `angle` (Table 3); align `pitch`, `yaw` (Eq. 10); assemble `position` (Eq. 11), `orientation`,
     /// `distance`, `tilt`, `clearance`; the end-to-end stage `staged`. Shaping terms whose weight is 0 are 0.
     pub fn term_names(&self) -> &'static [&'static str] {
         match self {
-            LearnedSkill::Reach(_) => &["position", "distance", "tilt"],
+            LearnedSkill::Reach(_) => &["position", "distance", "tilt", "held_xy"],
             LearnedSkill::Turn(_) => &["angle"],
             LearnedSkill::Align(_) => &["pitch", "yaw"],
             LearnedSkill::Assemble(_) => &["position", "orientation", "distance", "tilt", "clearance"],
@@ -242,7 +258,8 @@ impl LearnedSkill {
             LearnedSkill::Reach(s) => {
                 let Some(t) = reach_point(s.target, &s.offset, q) else { return };
                 let e2 = sq_errors(&q.ee.pos, &t);
-                out.copy_from_slice(&[weighted(&s.k, &e2), s.k_distance * distance(&e2), s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat))]);
+                let held = s.k_held_xy * held_xy(q).unwrap_or(0.0);
+                out.copy_from_slice(&[weighted(&s.k, &e2), s.k_distance * distance(&e2), s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat)), held]);
             }
             LearnedSkill::Align(s) => {
                 let Some([dpitch2, dyaw2]) = align_errors_sq(q) else { return };
@@ -271,7 +288,14 @@ impl LearnedSkill {
                 let linear = s.k_distance * distance(&e2);
                 let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
                 let still = s.success_speed.is_none_or(|max| q.ee.speed < max);
-                Some((weighted(&s.k, &e2) + linear + tilt, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still))
+                let (held_cost, held_ok) = match held_xy(q) {
+                    Some(d) => (s.k_held_xy * d, s.success_held_xy.is_none_or(|max| d < max)),
+                    None if s.k_held_xy != 0.0 || s.success_held_xy.is_some() => return None,
+                    None => (0.0, true),
+                };
+                let reward = weighted(&s.k, &e2) + linear + tilt;
+                let reward = if s.k_held_xy != 0.0 { reward + held_cost } else { reward };
+                Some((reward, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still && held_ok))
             }
             LearnedSkill::Turn(s) => {
                 let Objects::Door { hinge, latch, .. } = q.objects else { return None };
@@ -332,6 +356,13 @@ pub fn reach_point(target: ReachTarget, offset: &[f64; 3], q: &Quantities) -> Op
         _ => return None,
     };
     Some(add(&p, offset))
+}
+
+/// The horizontal distance from the object a put places to where it goes (cube A to cube B's axis), m;
+/// `None` in a scene with no such object.
+fn held_xy(q: &Quantities) -> Option<f64> {
+    let (object, target) = q.objects.placed_object()?;
+    Some((object.pos[0] - target[0]).hypot(object.pos[1] - target[1]))
 }
 
 /// Energy term r_e = w * sum |F_i| over the 8 actuator forces (Eq. 9, w = -0.00003).

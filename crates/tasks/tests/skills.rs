@@ -353,14 +353,14 @@ fn reward_terms_are_the_named_parts_of_the_reward_and_sum_to_it() {
         r.k_distance = -1.5;
     }
     let Skill::Learned(l) = &s else { panic!("reach is learned") };
-    assert_eq!(l.term_names(), ["position", "distance", "tilt"]);
+    assert_eq!(l.term_names(), ["position", "distance", "tilt", "held_xy"]);
     let q = door_q([0.0; 3], [0.1, 0.2, -0.05], 0.0, 0.0);
-    let mut terms = [f64::NAN; 3];
+    let mut terms = [f64::NAN; 4];
     l.terms(&q, &mut terms);
     // Eq. 9's quadratic -0.095 (above), the linear -1.5 |P_e|, and no tilt cost (weight 0).
     assert_relative_eq!(terms[0], -0.095, epsilon = 1e-12);
     assert_relative_eq!(terms[1], -1.5 * 0.0525f64.sqrt(), epsilon = 1e-12);
-    assert_eq!(terms[2], 0.0);
+    assert_eq!(terms[2..], [0.0, 0.0]);
     assert_relative_eq!(terms.iter().sum::<f64>(), evaluate(&s, &q).unwrap().0, epsilon = 1e-12);
 
     let mut a = skill(TaskKind::NutRound, "assemble");
@@ -377,4 +377,39 @@ fn reward_terms_are_the_named_parts_of_the_reward_and_sum_to_it() {
     assert_relative_eq!(terms[1], -0.25, epsilon = 1e-12);
     assert_relative_eq!(terms[4], -0.16, epsilon = 1e-12);
     assert_relative_eq!(terms.iter().sum::<f64>(), evaluate(&a, &q).unwrap().0, epsilon = 1e-12);
+}
+
+#[test]
+fn reach_over_held_cube_cost_and_criterion_measure_cube_a_against_cube_b() {
+    let mut s = skill(TaskKind::Stack, "reach-over");
+    let over_b = |block: [f64; 3]| Quantities {
+        // The grip site exactly 5 cm over cube B's centre: Eq. 16's box holds.
+        ee: ee([0.10, 0.00, 0.875], [0.0; 3]),
+        objects: Objects::Stack { block: Pose { pos: block, quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.10, 0.00, 0.825], quat: [1.0, 0.0, 0.0, 0.0] } },
+        scene: Default::default(),
+        grasping: true,
+        actuator_force_abs_sum: 0.0,
+    };
+    // Cube A held 1.5 cm off the grip site in x and 2 cm in y: 2.5 cm from cube B's axis.
+    let q = over_b([0.115, 0.02, 0.875]);
+    let (paper_r, paper_ok) = evaluate(&s, &q).unwrap();
+    assert!(paper_ok, "Eq. 16 measures the grip site only");
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
+        r.k_held_xy = -2.0;
+        r.success_held_xy = Some(0.02);
+    }
+    let (r, ok) = evaluate(&s, &q).unwrap();
+    assert_relative_eq!(r, paper_r - 2.0 * 0.025, epsilon = 1e-12);
+    assert!(!ok, "2.5 cm is outside 2 cm");
+    assert!(evaluate(&s, &over_b([0.11, 0.01, 0.875])).unwrap().1, "1.4 cm is inside");
+    // The door has no held object to place: the options do not fit it.
+    let mut door = skill(TaskKind::Door, "reach");
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut door {
+        r.success_held_xy = Some(0.02);
+    }
+    assert!(evaluate(&door, &door_q([0.0; 3], [0.0; 3], 0.0, 0.0)).is_none());
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
+        r.k_held_xy = 1.0;
+    }
+    assert!(s.validate().unwrap_err().contains("k_held_xy"));
 }
