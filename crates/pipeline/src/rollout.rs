@@ -6,6 +6,7 @@ use skillchain_tasks::chains::{GripperMode, StageConfig};
 use skillchain_tasks::skills::{evaluate, Skill};
 use skillchain_tasks::TaskEnv;
 
+use skillchain_tasks::scripted::motion::step_or_unstable;
 pub use skillchain_tasks::scripted::{run_grasp, run_orient, run_put, run_realign, run_recentre, turn_hand, HandTurn, MotionGains, StageOutcome, GRIPPER};
 
 /// How a learned stage runs when chained: its horizon, whether it hands over at success
@@ -74,10 +75,8 @@ pub fn run_learned(
         }
         let policy_gripper = act.get(GRIPPER).map_or(0.0, |&v| v as f64);
         a[GRIPPER] = gripper_channel(stage.gripper, policy_gripper);
-        match env.step(&a) {
-            Ok(()) => {}
-            Err(SimError::Unstable { .. }) => return Ok(StageOutcome { success: false, steps: t + 1, unstable: true }),
-            Err(e) => return Err(e),
+        if !step_or_unstable(env, &a)? {
+            return Ok(StageOutcome { success: false, steps: t + 1, unstable: true });
         }
         hook(env, t);
         // Read once per step: for the success check now and for the next observation.

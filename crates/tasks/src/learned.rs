@@ -253,12 +253,11 @@ impl LearnedSkill {
     /// [`LearnedSkill::evaluate`]'s reward up to rounding. Writes zeros where the skill does not fit `q`.
     pub fn terms(&self, q: &Quantities, out: &mut [f64]) {
         out.fill(0.0);
-        let Some((total, _)) = self.evaluate(q) else { return };
         match self {
             LearnedSkill::Reach(s) => {
                 let Some(t) = reach_point(s.target, &s.offset, q) else { return };
                 let e2 = sq_errors(&q.ee.pos, &t);
-                let held = s.k_held_xy * held_xy(q).unwrap_or(0.0);
+                let held = if s.k_held_xy == 0.0 { 0.0 } else { s.k_held_xy * held_xy(q).unwrap_or(0.0) };
                 out.copy_from_slice(&[weighted(&s.k, &e2), s.k_distance * distance(&e2), s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat)), held]);
             }
             LearnedSkill::Align(s) => {
@@ -273,7 +272,12 @@ impl LearnedSkill {
                 let tilt = s.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
                 out.copy_from_slice(&[weighted(&s.k, &e2), s.k_orientation * dyaw * dyaw, s.k_distance * distance(&e2), tilt, clear]);
             }
-            LearnedSkill::Turn(_) | LearnedSkill::Staged(_) => out[0] = total,
+            LearnedSkill::Turn(s) => {
+                let Objects::Door { hinge, latch, .. } = q.objects else { return };
+                let theta = if s.angle == DoorAngle::Handle { latch } else { hinge };
+                out[0] = s.k * (theta - s.target).powi(2);
+            }
+            LearnedSkill::Staged(s) => out[0] = crate::end_to_end::evaluate(s, q).map_or(0.0, |(r, _)| r),
         }
     }
 
@@ -288,10 +292,11 @@ impl LearnedSkill {
                 let linear = s.k_distance * distance(&e2);
                 let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
                 let still = s.success_speed.is_none_or(|max| q.ee.speed < max);
-                let (held_cost, held_ok) = match held_xy(q) {
-                    Some(d) => (s.k_held_xy * d, s.success_held_xy.is_none_or(|max| d < max)),
-                    None if s.k_held_xy != 0.0 || s.success_held_xy.is_some() => return None,
-                    None => (0.0, true),
+                let (held_cost, held_ok) = if s.k_held_xy == 0.0 && s.success_held_xy.is_none() {
+                    (0.0, true)
+                } else {
+                    let d = held_xy(q)?;
+                    (s.k_held_xy * d, s.success_held_xy.is_none_or(|max| d < max))
                 };
                 let reward = weighted(&s.k, &e2) + linear + tilt;
                 let reward = if s.k_held_xy != 0.0 { reward + held_cost } else { reward };

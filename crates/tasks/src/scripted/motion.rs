@@ -56,7 +56,7 @@ pub(crate) fn hold(env: &mut TaskEnv, gripper: f64, arm: ArmHold, steps: usize, 
 }
 
 /// One control step with `action`; false if the physics diverged.
-pub(crate) fn step_or_unstable(env: &mut TaskEnv, action: &[f64]) -> Result<bool, SimError> {
+pub fn step_or_unstable(env: &mut TaskEnv, action: &[f64]) -> Result<bool, SimError> {
     match env.step(action) {
         Ok(()) => Ok(true),
         Err(SimError::Unstable { .. }) => Ok(false),
