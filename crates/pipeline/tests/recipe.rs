@@ -133,7 +133,7 @@ fn the_end_to_end_recipes_are_one_staged_stage_and_other_chains_declared_end_to_
 /// Every shipped paper-protocol stage was trained with what its recipe now resolves to: the learner,
 /// training and env settings in `policies/<task>/paper/<stage>/config.toml` equal the recipe's plan for
 /// that stage, so `train --recipe paper` reproduces the shipped policies (a recipe edit that changes a
-/// shipped stage's settings fails here). The assisted policies were assembled from earlier runs and are
+/// shipped stage's settings, skill or step budget fails here). The assisted policies were assembled from earlier runs and are
 /// documented as not reproduced by their recipe.
 #[test]
 fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
@@ -146,6 +146,12 @@ fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
                 continue;
             }
             let recipe = Recipe::load(&root.join("recipes").join(task.name()).join(format!("{name}.toml"))).expect("shipped recipe loads");
+            // The copy of the recipe the run stored: the same chain (every skill's reward and success
+            // settings) and the same step budgets.
+            let stored = Recipe::load(&dir.join("recipe.toml")).expect("the run's stored recipe loads");
+            assert_eq!(stored.stages(), recipe.stages(), "{task} {name}: the chain differs from the shipped run's recipe.toml");
+            let budgets = |r: &Recipe| r.plans.iter().map(|p| p.max_env_steps).collect::<Vec<_>>();
+            assert_eq!(budgets(&stored), budgets(&recipe), "{task} {name}: step budgets differ from the shipped run's recipe.toml");
             for (i, stage) in recipe.stages().iter().enumerate() {
                 let path = dir.join(&stage.name).join("config.toml");
                 if !path.exists() {

@@ -17,7 +17,12 @@ pub fn facts(skill: &Skill, q: &Quantities) -> Vec<(&'static str, f64)> {
             None => vec![],
         },
         (Skill::Learned(LearnedSkill::Turn(s)), Objects::Door { hinge, latch, .. }) => vec![("hinge_rad", *hinge), ("latch_rad", *latch), ("target_rad", s.target), grasping],
-        (Skill::Learned(LearnedSkill::Align(_)), _) => align_errors_sq(q).map_or_else(Vec::new, |[p, y]| vec![("pitch_error_rad", p.sqrt()), ("yaw_error_rad", y.sqrt())]),
+        (Skill::Learned(LearnedSkill::Align(s)), _) => {
+            let Some([p, y]) = align_errors_sq(q) else { return vec![] };
+            let mut facts = vec![("pitch_error_rad", p.sqrt()), ("yaw_error_rad", y.sqrt())];
+            facts.extend(s.hold.and_then(|h| h.distance(q)).map(|d| ("hold_distance_m", d)));
+            facts
+        }
         (_, Objects::Nut { nut, peg_pos, .. }) => vec![
             ("nut_xy_to_peg_m", (nut.pos[0] - peg_pos[0]).hypot(nut.pos[1] - peg_pos[1])),
             ("nut_z_above_peg_origin_m", nut.pos[2] - peg_pos[2]),

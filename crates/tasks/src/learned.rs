@@ -2,9 +2,10 @@
 //! (Eq. 12-20), with our optional shaping terms. Every weight, target and threshold is a config value whose
 //! default is the paper's; the doc comment of each names its equation.
 use crate::quantities::{Objects, Quantities};
+use crate::reward_geometry::{add, below, distance, held_xy, sq_errors, weighted};
+pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
-use skillchain_sim::math::wrap_half_turn;
 use std::f64::consts::PI;
 
 /// What a reaching skill moves the end effector to (Table 2), plus a configurable offset.
@@ -108,6 +109,33 @@ pub struct AlignSkill {
     pub success_pitch_sq: f64,
     /// Eq. 18: 0.001.
     pub success_yaw_sq: f64,
+    /// Holding the hand near a point while it turns (our shaping; default none = the paper's Eq. 10 and 18,
+    /// orientation only, under which the arm is free to carry the hand 20-30 cm away while it turns).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold: Option<AlignHold>,
+}
+
+/// The align's hold point: the reward adds `k * |P_ee - (P_nh + offset)|` (linear, m), and, with `radius`
+/// set, success also needs that distance below `radius`, so the stage hands over with the hand where the
+/// stage before left it (10 cm over the handle: the reach-handle then only comes straight down).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AlignHold {
+    /// Weight per metre from the hold point (<= 0).
+    pub k: f64,
+    /// The hold point's offset from the nut handle, m (the reach-above's: 10 cm up).
+    pub offset: [f64; 3],
+    /// Success also needs the grip site within this distance of the hold point, m (none: orientation only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+}
+
+impl AlignHold {
+    /// The grip site's distance from the hold point, m; `None` outside the nut scenes.
+    pub fn distance(&self, q: &Quantities) -> Option<f64> {
+        let t = reach_point(ReachTarget::NutHandle, &self.offset, q)?;
+        Some(distance(&sq_errors(&q.ee.pos, &t)))
+    }
 }
 
 /// Assembly: r = P_e^T K P_e + r_e with P_e = P_n - (P_p + offset) (Eq. 11, K = diag(-2, -2, -1));
@@ -220,7 +248,11 @@ impl LearnedSkill {
             }
             LearnedSkill::Align(s) => {
                 cost("k_pitch/k_yaw", &[s.k_pitch, s.k_yaw])?;
-                thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])
+                thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])?;
+                let Some(h) = &s.hold else { return Ok(()) };
+                cost("hold.k", &[h.k])?;
+                thr("hold.radius", &h.radius.into_iter().collect::<Vec<_>>())?;
+                ok(h.offset.iter().all(|x| x.is_finite()), "hold.offset", "must be finite")
             }
             LearnedSkill::Assemble(s) => {
                 cost("k/k_orientation/k_distance/k_tilt", &[s.k[0], s.k[1], s.k[2], s.k_orientation, s.k_distance, s.k_tilt])?;
@@ -237,13 +269,13 @@ impl LearnedSkill {
 
     /// The names of the reward's terms, in the order [`LearnedSkill::terms`] writes them (`train.csv` logs
     /// each episode's sums as `r_<name>`): reach `position` (Eq. 9's quadratic), `distance`, `tilt`, `held_xy`; turn
-    /// `angle` (Table 3); align `pitch`, `yaw` (Eq. 10); assemble `position` (Eq. 11), `orientation`,
+    /// `angle` (Table 3); align `pitch`, `yaw` (Eq. 10), `hold`; assemble `position` (Eq. 11), `orientation`,
     /// `distance`, `tilt`, `clearance`; the end-to-end stage `staged`. Shaping terms whose weight is 0 are 0.
     pub fn term_names(&self) -> &'static [&'static str] {
         match self {
             LearnedSkill::Reach(_) => &["position", "distance", "tilt", "held_xy"],
             LearnedSkill::Turn(_) => &["angle"],
-            LearnedSkill::Align(_) => &["pitch", "yaw"],
+            LearnedSkill::Align(_) => &["pitch", "yaw", "hold"],
             LearnedSkill::Assemble(_) => &["position", "orientation", "distance", "tilt", "clearance"],
             LearnedSkill::Staged(_) => &["staged"],
         }
@@ -262,7 +294,8 @@ impl LearnedSkill {
             }
             LearnedSkill::Align(s) => {
                 let Some([dpitch2, dyaw2]) = align_errors_sq(q) else { return };
-                out.copy_from_slice(&[s.k_pitch * dpitch2, s.k_yaw * dyaw2]);
+                let hold = s.hold.and_then(|h| Some(h.k * h.distance(q)?)).unwrap_or(0.0);
+                out.copy_from_slice(&[s.k_pitch * dpitch2, s.k_yaw * dyaw2, hold]);
             }
             LearnedSkill::Assemble(s) => {
                 let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
@@ -311,7 +344,10 @@ impl LearnedSkill {
             LearnedSkill::Align(s) => {
                 let [dpitch2, dyaw2] = align_errors_sq(q)?;
                 let r = s.k_pitch * dpitch2 + s.k_yaw * dyaw2;
-                Some((r, dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq))
+                let aligned = dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq;
+                let Some(h) = &s.hold else { return Some((r, aligned)) };
+                let d = h.distance(q)?;
+                Some((r + h.k * d, aligned && h.radius.is_none_or(|max| d < max)))
             }
             LearnedSkill::Assemble(s) => {
                 let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
@@ -328,73 +364,4 @@ impl LearnedSkill {
             }
         }
     }
-}
-
-fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sq_errors(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [(a[0] - b[0]).powi(2), (a[1] - b[1]).powi(2), (a[2] - b[2]).powi(2)]
-}
-
-fn weighted(k: &[f64; 3], e2: &[f64; 3]) -> f64 {
-    k[0] * e2[0] + k[1] * e2[1] + k[2] * e2[2]
-}
-
-/// Euclidean distance from per-axis squared errors.
-fn distance(e2: &[f64; 3]) -> f64 {
-    (e2[0] + e2[1] + e2[2]).sqrt()
-}
-
-fn below(e2: &[f64; 3], thr: &[f64; 3]) -> bool {
-    (0..3).all(|i| e2[i] < thr[i])
-}
-
-/// The reach target point of the current state (target + offset), if the scene has it.
-pub fn reach_point(target: ReachTarget, offset: &[f64; 3], q: &Quantities) -> Option<[f64; 3]> {
-    let p = match (&q.objects, target) {
-        (Objects::Door { handle_pos, .. }, ReachTarget::DoorHandle) => *handle_pos,
-        (Objects::Stack { block, .. }, ReachTarget::Block) => block.pos,
-        (Objects::Stack { base, .. }, ReachTarget::BaseBlock) => base.pos,
-        (Objects::Nut { handle_pos, .. }, ReachTarget::NutHandle) => *handle_pos,
-        _ => return None,
-    };
-    Some(add(&p, offset))
-}
-
-/// The horizontal distance from the object a put places to where it goes (cube A to cube B's axis), m;
-/// `None` in a scene with no such object.
-fn held_xy(q: &Quantities) -> Option<f64> {
-    let (object, target) = q.objects.placed_object()?;
-    Some((object.pos[0] - target[0]).hypot(object.pos[1] - target[1]))
-}
-
-/// Energy term r_e = w * sum |F_i| over the 8 actuator forces (Eq. 9, w = -0.00003).
-pub fn energy_reward(weight: f64, q: &Quantities) -> f64 {
-    weight * q.actuator_force_abs_sum
-}
-
-/// The squared pitch and yaw differences (rad^2) between the tool frame and the nut that align's reward and
-/// success read (Eq. 10, 18), the yaw modulo a half turn; `None` outside the nut scenes.
-pub fn align_errors_sq(q: &Quantities) -> Option<[f64; 2]> {
-    let Objects::Nut { nut_rpy, .. } = &q.objects else { return None };
-    Some([(q.ee.rpy[1] - nut_rpy[1]).powi(2), wrap_half_turn(q.ee.rpy[2] - nut_rpy[2]).powi(2)])
-}
-
-/// Cosine of the angle between the grip site's z (approach) axis and world -z, from its quaternion (w, x, y,
-/// z): -R_zz.
-pub fn tool_down_cosine(quat: &[f64; 4]) -> f64 {
-    -up_axis_cosine(quat)
-}
-
-/// Cosine of the angle between a body's z axis and world +z, from its quaternion (w, x, y, z):
-/// R_zz = 1 - 2 (x^2 + y^2).
-pub fn up_axis_cosine(quat: &[f64; 4]) -> f64 {
-    1.0 - 2.0 * (quat[1] * quat[1] + quat[2] * quat[2])
-}
-
-/// An angle reduced modulo `period` to [-period/2, period/2).
-pub fn symmetric_angle(a: f64, period: f64) -> f64 {
-    (a + period / 2.0).rem_euclid(period) - period / 2.0
 }

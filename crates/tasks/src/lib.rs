@@ -13,6 +13,7 @@ pub mod learned;
 pub mod protocol;
 pub mod observation;
 pub mod quantities;
+pub mod reward_geometry;
 pub mod scripted;
 pub mod skills;
 pub mod task;

@@ -2,7 +2,7 @@
 use approx::assert_relative_eq;
 use skillchain_tasks::chains::default_chain;
 use skillchain_tasks::quantities::{EndEffector, Objects, Pose, Quantities};
-use skillchain_tasks::skills::{energy_reward, evaluate, fingers_across_turn, put_success, LearnedSkill, OrientSkill, ScriptedSkill, Skill};
+use skillchain_tasks::skills::{energy_reward, AlignHold, evaluate, fingers_across_turn, put_success, LearnedSkill, OrientSkill, ScriptedSkill, Skill};
 use skillchain_tasks::TaskKind;
 use std::f64::consts::PI;
 
@@ -140,6 +140,37 @@ fn align_reward_and_success_eq10_eq18() {
     assert!(!evaluate(&s, &nut_q([0.0, 0.05, 0.04], [0.0; 3], 0.0)).unwrap().1, "yaw^2 = 0.0016 > 0.001");
     assert!(evaluate(&s, &nut_q([0.0, 0.0, PI + 0.01], [0.0; 3], 0.0)).unwrap().1, "half-turn symmetric");
     assert!(!evaluate(&s, &nut_q([0.0, 0.11, 0.0], [0.0; 3], 0.0)).unwrap().1, "pitch^2 = 0.0121 > 0.01");
+}
+
+#[test]
+fn align_hold_adds_a_linear_cost_and_a_radius_to_success() {
+    let mut s = skill(TaskKind::NutRound, "align");
+    let Skill::Learned(LearnedSkill::Align(a)) = &mut s else { panic!("align is learned") };
+    a.hold = Some(AlignHold { k: -2.0, offset: [0.0, 0.0, 0.1], radius: Some(0.02) });
+    // Grip site at (0.03, 0, 0.14), handle at the origin: 3 cm in x and 4 cm in z from the hold point, 5 cm.
+    let mut q = nut_q([0.0, 0.05, 0.02], [0.0; 3], 0.0);
+    q.ee.pos = [0.03, 0.0, 0.14];
+    let (r, ok) = evaluate(&s, &q).unwrap();
+    assert_relative_eq!(r, -(0.0025 + 0.0004) - 2.0 * 0.05, epsilon = 1e-12);
+    assert!(!ok, "aligned, but 5 cm from the hold point > 2 cm");
+    q.ee.pos = [0.01, 0.0, 0.115];
+    let (r, ok) = evaluate(&s, &q).unwrap();
+    assert_relative_eq!(r, -(0.0025 + 0.0004) - 2.0 * 0.018_027_756_377_319_945, epsilon = 1e-12);
+    assert!(ok, "1.8 cm from the hold point");
+    let Skill::Learned(l) = &s else { unreachable!() };
+    let mut terms = [0.0; 3];
+    l.terms(&q, &mut terms);
+    assert_relative_eq!(terms.iter().sum::<f64>(), r, epsilon = 1e-12);
+    assert_relative_eq!(terms[2], -2.0 * 0.018_027_756_377_319_945, epsilon = 1e-12);
+    let facts = skillchain_tasks::diagnose::facts(&s, &q);
+    let hold = facts.iter().find(|f| f.0 == "hold_distance_m").expect("eval reports the hold distance");
+    assert_relative_eq!(hold.1, 0.018_027_756_377_319_945, epsilon = 1e-12);
+    for bad in [AlignHold { k: 1.0, offset: [0.0; 3], radius: None }, AlignHold { k: -1.0, offset: [0.0; 3], radius: Some(0.0) }, AlignHold { k: -1.0, offset: [f64::NAN, 0.0, 0.0], radius: None }] {
+        let Skill::Learned(LearnedSkill::Align(a)) = &mut s else { unreachable!() };
+        a.hold = Some(bad);
+        let Skill::Learned(l) = &s else { unreachable!() };
+        assert!(l.validate().unwrap_err().contains("hold."), "{bad:?}");
+    }
 }
 
 #[test]
