@@ -18,15 +18,14 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.6),
     ("stack", "chain", 0.6),
-    // Seed 1 of the round nut's paper recipe, far below the paper's tables (4 x 500: chain 11.95 %); the
-    // smoke episodes score reach-above 1.0, align 1.0, reach-handle 0.6, grasp 1.0, assemble 1 of 6, chain
-    // 1 of 10.
+    // Seed 2 of the round nut's paper recipe, below the paper's tables (4 x 500: chain 48.50 %); the smoke
+    // episodes score reach-above, align, reach-handle and grasp 1.0, assemble 0.5, put 1.0, chain 0.5.
     ("nut-round", "reach-above", 0.9),
-    ("nut-round", "align", 0.9),
-    ("nut-round", "reach-handle", 0.5),
+    ("nut-round", "align", 0.8),
+    ("nut-round", "reach-handle", 0.9),
     ("nut-round", "grasp", 0.9),
-    ("nut-round", "assemble", 0.15),
-    ("nut-round", "chain", 0.1),
+    ("nut-round", "assemble", 0.3),
+    ("nut-round", "chain", 0.3),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",

@@ -110,7 +110,7 @@ pub struct AlignSkill {
     /// Eq. 18: 0.001.
     pub success_yaw_sq: f64,
     /// Holding the hand near a point while it turns (our shaping; default none = the paper's Eq. 10 and 18,
-    /// orientation only, under which the arm is free to carry the hand 20-30 cm away while it turns).
+    /// orientation only, under which the arm is free to carry the hand away while it turns).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold: Option<AlignHold>,
 }
