@@ -18,14 +18,14 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.6),
     ("stack", "chain", 0.6),
-    // Seed 2 of the round nut's paper recipe, below the paper's tables (4 x 500: chain 48.50 %); the smoke
-    // episodes score reach-above, align, reach-handle and grasp 1.0, assemble 0.5, put 1.0, chain 0.5.
+    // Seed 2 of the round nut's paper recipe (4 x 500: chain 91.60 %); the smoke episodes score every
+    // stage and the chain 1.0.
     ("nut-round", "reach-above", 0.9),
     ("nut-round", "align", 0.8),
     ("nut-round", "reach-handle", 0.9),
     ("nut-round", "grasp", 0.9),
-    ("nut-round", "assemble", 0.3),
-    ("nut-round", "chain", 0.3),
+    ("nut-round", "assemble", 0.8),
+    ("nut-round", "chain", 0.7),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
