@@ -116,6 +116,36 @@ fn resumed_training_equals_uninterrupted_training_bit_for_bit() {
     assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
 }
 
+/// Raising a stage's step budget and resuming (what `--max-steps` or an edited `recipe.toml` budget does)
+/// trains exactly as a run given the larger budget from the start: the old budget only ended the loop.
+#[test]
+fn a_raised_step_budget_resumes_to_the_run_trained_with_it_from_the_start() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path());
+    let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
+    let train_steps = |dir: &Path, steps: &str, resume: bool| {
+        let out = dir.to_string_lossy();
+        let mut args = vec!["train", "stack", "--config", &config, "--out", &out, "--seed", "5", "--episodes", "20", "--max-steps", steps];
+        if resume {
+            args.push("--resume");
+        }
+        let (ok, stdout, stderr) = run(&args);
+        assert!(ok, "train failed: {stdout}\n{stderr}");
+    };
+    train_steps(&whole, "230", false);
+    // 90 steps end the loop after the 3rd 40-step episode (the first end past the budget), off the
+    // 2-episode checkpoint grid, so that stop writes a checkpoint the longer run never wrote; the resume
+    // goes on to the 6th episode.
+    train_steps(&split, "90", false);
+    assert_eq!(csv_rows(&split).len(), 3);
+    train_steps(&split, "230", true);
+    let policy = |d: &Path| std::fs::read(d.join("reach/policy.safetensors")).unwrap();
+    assert_eq!(policy(&whole), policy(&split), "the resumed policy differs from the one trained with the larger budget");
+    let strip_wall = |rows: Vec<String>| rows.iter().map(|r| without_wall_clock(r)).collect::<Vec<_>>();
+    assert_eq!(csv_rows(&whole).len(), 6);
+    assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
+}
+
 #[test]
 fn tasks_json_lists_sizes_and_stages() {
     let (ok, stdout, _) = run(&["tasks", "--json"]);

@@ -32,6 +32,12 @@ pub struct TrainingConfig {
     /// a termination without it would be a reward for knocking the object away, since every other step
     /// costs; a truncation would bootstrap from states the critic never sees continued.
     pub object_lost_penalty: f64,
+    /// Also charge the losing step, on top of `object_lost_penalty`, its own task and energy reward once for
+    /// every step left to the horizon, as if the episode ran on in the state it was lost in (the paper's
+    /// episodes do run on). Without it a stage whose steps cost more than the fixed penalty over a few
+    /// dozen steps can learn to end its episodes by throwing the object off the table (our extension;
+    /// default false).
+    pub object_lost_costs_to_horizon: bool,
     /// How far below the table top an object may be and still count as on it, m (default 0.05: more than
     /// any contact penetration, less than any fall).
     pub off_table_slack: f64,
@@ -101,6 +107,7 @@ impl Default for TrainingConfig {
             success_bonus: 0.0,
             end_when_object_off_table: true,
             object_lost_penalty: -10.0,
+            object_lost_costs_to_horizon: false,
             off_table_slack: 0.05,
             end_after_grasp_lost_steps: 0,
             start_pool_size: 200,

@@ -35,6 +35,7 @@ pub struct StageEnv {
     success_bonus: f64,
     end_when_object_off_table: bool,
     object_lost_penalty: f64,
+    object_lost_costs_to_horizon: bool,
     off_table_slack: f64,
     grasp_lost_limit: usize,
     /// The grasp-lost end applies this episode: the option is on, the stage keeps the gripper closed and
@@ -72,6 +73,7 @@ impl StageEnv {
             env, stage, pool, horizon, terminate_on_success,
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
             end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
+            object_lost_costs_to_horizon: training.object_lost_costs_to_horizon,
             off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,
             grasp_can_be_lost: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
@@ -130,6 +132,13 @@ impl StageEnv {
     /// Mutable access to the wrapped environment (to build pools with it between episodes).
     pub fn task_env_mut(&mut self) -> &mut TaskEnv {
         &mut self.env
+    }
+
+    /// The reward term of the step that loses the object, whose own reward is `step_reward`
+    /// (`object_lost_penalty`, plus `step_reward` for every step left with `object_lost_costs_to_horizon`).
+    fn lost_penalty(&self, step_reward: f64) -> f64 {
+        let steps_left = if self.object_lost_costs_to_horizon { self.horizon.saturating_sub(self.t) } else { 0 };
+        self.object_lost_penalty + step_reward * steps_left as f64
     }
 
     /// Counts steps without the grasp; true once `end_after_grasp_lost_steps` in a row have passed in a
@@ -200,8 +209,8 @@ impl Env for StageEnv {
         let (task_reward, success) = evaluate(&self.stage.skill, &q).expect("skill validated against the scene");
         let bonus = if success && !self.current.success { self.success_bonus } else { 0.0 };
         let lost = (self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack)) || self.grasp_lost(q.grasping);
-        let penalty = if lost { self.object_lost_penalty } else { 0.0 };
         let energy = energy_reward(self.energy_weight, &q);
+        let penalty = if lost { self.lost_penalty(task_reward + energy) } else { 0.0 };
         let reward = task_reward + energy + bonus + penalty;
         self.add_terms(&q, [energy, bonus, penalty]);
         self.env.observe_into(&q, &mut self.obs);

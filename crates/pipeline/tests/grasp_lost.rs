@@ -1,5 +1,6 @@
 //! `training.end_after_grasp_lost_steps`: a closed-gripper stage that starts holding its object ends, with
-//! `object_lost_penalty`, once the object has been out of the grasp for that many steps in a row.
+//! `object_lost_penalty`, once the object has been out of the grasp for that many steps in a row; with
+//! `object_lost_costs_to_horizon` that step also costs its own reward for every step left.
 use skillchain_pipeline::config::TrainingConfig;
 use skillchain_pipeline::rollout::run_grasp;
 use skillchain_pipeline::stage_env::StageEnv;
@@ -22,9 +23,12 @@ fn cube_in_hand() -> TaskEnv {
 
 /// The stack's reach-over (gripper closed) as an env starting from the held cube.
 fn reach_over(limit: usize) -> StageEnv {
+    reach_over_with(TrainingConfig { end_after_grasp_lost_steps: limit, ..TrainingConfig::default() })
+}
+
+fn reach_over_with(training: TrainingConfig) -> StageEnv {
     let env = cube_in_hand();
     let stage = RunConfig::default().chains.of(TaskKind::Stack).iter().find(|s| s.name == "reach-over").unwrap().clone();
-    let training = TrainingConfig { end_after_grasp_lost_steps: limit, ..TrainingConfig::default() };
     let pool = StartPool { states: vec![env.snapshot()], attempts: 1 };
     StageEnv::new(env, stage, pool, &training)
 }
@@ -66,4 +70,25 @@ fn a_held_object_or_the_option_off_does_not_end_the_episode() {
     off.reset(0).unwrap();
     knock_cube_away(&mut off);
     assert_eq!(run(&mut off, 20), None, "without the option a drop does not end the episode");
+}
+
+#[test]
+fn with_costs_to_horizon_the_losing_step_also_costs_its_reward_for_every_step_left() {
+    let lost_at_3 = |to_horizon: bool| {
+        let training = TrainingConfig { end_after_grasp_lost_steps: 3, object_lost_costs_to_horizon: to_horizon, ..TrainingConfig::default() };
+        let mut senv = reach_over_with(training);
+        senv.reset(0).unwrap();
+        knock_cube_away(&mut senv);
+        let (t, reward) = run(&mut senv, 10).expect("the episode ends");
+        assert_eq!(t, 3);
+        (f64::from(reward), senv.last_episode_terms())
+    };
+    let ((fixed, _), (to_horizon, terms)) = (lost_at_3(false), lost_at_3(true));
+    let step_reward = fixed + 10.0;
+    assert!(step_reward < -1e-3, "the knocked-away cube costs its distance: {step_reward}");
+    // The horizon is 300: after step 3, 297 steps are left.
+    let expected = step_reward * (1.0 + 297.0) - 10.0;
+    assert!((to_horizon - expected).abs() < 1e-3 * expected.abs(), "{to_horizon} vs {expected}");
+    let lost_term = terms.iter().find(|(name, _)| name == "object_lost").map(|t| t.1).expect("an object_lost term");
+    assert!((lost_term - (-10.0 + 297.0 * step_reward)).abs() < 1e-3 * lost_term.abs(), "the object_lost term carries it: {terms:?}");
 }
