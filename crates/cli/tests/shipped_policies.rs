@@ -26,6 +26,12 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "grasp", 0.9),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "chain", 0.7),
+    // Seed 1 of the square nut's paper recipe, whose assembly never succeeds (4 x 500: reach-above
+    // 99.05 %, align 90.25 %, reach-handle 98.49 %, grasp 87.79 %, assembly 0.06 %): the stages before it.
+    ("nut-square", "reach-above", 0.9),
+    ("nut-square", "align", 0.7),
+    ("nut-square", "reach-handle", 0.8),
+    ("nut-square", "grasp", 0.7),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
