@@ -21,8 +21,14 @@ fn write_config(dir: &Path) -> String {
 }
 
 fn train(config: &str, out: &Path, episodes: &str, resume: bool) {
+    train_with(config, out, episodes, &[], resume);
+}
+
+/// `train` with further arguments.
+fn train_with(config: &str, out: &Path, episodes: &str, extra: &[&str], resume: bool) {
     let out_s = out.to_string_lossy();
     let mut args = vec!["train", "stack", "--config", config, "--out", &out_s, "--seed", "5", "--episodes", episodes];
+    args.extend_from_slice(extra);
     if resume {
         args.push("--resume");
     }
@@ -37,6 +43,11 @@ fn without_wall_clock(row: &str) -> String {
 
 fn csv_rows(dir: &Path) -> Vec<String> {
     std::fs::read_to_string(dir.join("reach/train.csv")).unwrap().lines().skip(1).map(String::from).collect()
+}
+
+/// The reach's `train.csv` rows without their wall-clock column.
+fn csv_rows_without_wall_clock(dir: &Path) -> Vec<String> {
+    csv_rows(dir).iter().map(|r| without_wall_clock(r)).collect()
 }
 
 #[test]
@@ -112,8 +123,7 @@ fn resumed_training_equals_uninterrupted_training_bit_for_bit() {
     train(&config, &split, "6", true);
     let policy = |d: &Path| std::fs::read(d.join("reach/policy.safetensors")).unwrap();
     assert_eq!(policy(&whole), policy(&split), "resumed policy differs from the uninterrupted one");
-    let strip_wall = |rows: Vec<String>| rows.iter().map(|r| without_wall_clock(r)).collect::<Vec<_>>();
-    assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
+    assert_eq!(csv_rows_without_wall_clock(&whole), csv_rows_without_wall_clock(&split));
 }
 
 /// Raising a stage's step budget and resuming (what `--max-steps` or an edited `recipe.toml` budget does)
@@ -123,15 +133,7 @@ fn a_raised_step_budget_resumes_to_the_run_trained_with_it_from_the_start() {
     let tmp = tempfile::tempdir().unwrap();
     let config = write_config(tmp.path());
     let (whole, split) = (tmp.path().join("whole"), tmp.path().join("split"));
-    let train_steps = |dir: &Path, steps: &str, resume: bool| {
-        let out = dir.to_string_lossy();
-        let mut args = vec!["train", "stack", "--config", &config, "--out", &out, "--seed", "5", "--episodes", "20", "--max-steps", steps];
-        if resume {
-            args.push("--resume");
-        }
-        let (ok, stdout, stderr) = run(&args);
-        assert!(ok, "train failed: {stdout}\n{stderr}");
-    };
+    let train_steps = |dir: &Path, steps: &str, resume: bool| train_with(&config, dir, "20", &["--max-steps", steps], resume);
     train_steps(&whole, "230", false);
     // 90 steps end the loop after the 3rd 40-step episode (the first end past the budget), off the
     // 2-episode checkpoint grid, so that stop writes a checkpoint the longer run never wrote; the resume
@@ -141,9 +143,8 @@ fn a_raised_step_budget_resumes_to_the_run_trained_with_it_from_the_start() {
     train_steps(&split, "230", true);
     let policy = |d: &Path| std::fs::read(d.join("reach/policy.safetensors")).unwrap();
     assert_eq!(policy(&whole), policy(&split), "the resumed policy differs from the one trained with the larger budget");
-    let strip_wall = |rows: Vec<String>| rows.iter().map(|r| without_wall_clock(r)).collect::<Vec<_>>();
     assert_eq!(csv_rows(&whole).len(), 6);
-    assert_eq!(strip_wall(csv_rows(&whole)), strip_wall(csv_rows(&split)));
+    assert_eq!(csv_rows_without_wall_clock(&whole), csv_rows_without_wall_clock(&split));
 }
 
 #[test]
