@@ -5,7 +5,7 @@
 use skillchain_pipeline::config::RunConfig;
 use skillchain_pipeline::rollout::{run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;
-use skillchain_tasks::skills::{reach_point, LearnedSkill, Skill};
+use skillchain_tasks::skills::{LearnedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -35,7 +35,7 @@ fn main() {
                 speed = Some(grip_speed(&env));
                 if let Skill::Learned(LearnedSkill::Reach(r)) = &stage.skill {
                     let q = env.quantities();
-                    let t = reach_point(r.target, &r.offset, &q).unwrap();
+                    let t = r.target_point(&q).unwrap();
                     err = Some([0, 1, 2].map(|a| ((q.ee.pos[a] - t[a]) * 1000.0).round()));
                 }
             }

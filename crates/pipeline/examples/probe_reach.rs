@@ -5,7 +5,7 @@
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
 use skillchain_pipeline::rollout::{run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
-use skillchain_tasks::skills::{reach_point, LearnedSkill, Skill};
+use skillchain_tasks::skills::{LearnedSkill, Skill};
 use skillchain_tasks::{TaskEnv, TaskKind};
 use std::path::PathBuf;
 
@@ -28,7 +28,7 @@ fn main() {
         }
         let start = match &stages[k].skill {
             Skill::Learned(LearnedSkill::Reach(r)) => {
-                let (q, t) = (env.quantities(), reach_point(r.target, &r.offset, &env.quantities()).unwrap());
+                let (q, t) = (env.quantities(), r.target_point(&env.quantities()).unwrap());
                 common::mm([0, 1, 2].map(|i| q.ee.pos[i] - t[i]))
             }
             _ => [0.0; 3],
@@ -37,7 +37,7 @@ fn main() {
         let out = run_learned(&mut env, &stages[k], policies[k].as_mut().unwrap(), StageLimits { horizon: 300, stop_on_success: true, deterministic: true }, &mut |_, _| {}).unwrap();
         let q = env.quantities();
         if let Skill::Learned(LearnedSkill::Reach(r)) = &stages[k].skill {
-            let t = reach_point(r.target, &r.offset, &q).unwrap();
+            let t = r.target_point(&q).unwrap();
             let err: Vec<String> = (0..3).map(|i| format!("{:+.4}", q.ee.pos[i] - t[i])).collect();
             let contacts = common::contact_names(&env, "");
             println!("episode {e}: start {start:?} mm, {geometry} success {} grasping {} err {:?} q {:?} contacts {:?}", out.success, q.grasping, err, env.sim().arm_q().map(|v| (v * 100.0).round() / 100.0), contacts);

@@ -36,7 +36,7 @@ fn main() {
             if env.step(&a).is_err() { break; }
             let q = env.quantities();
             if let skillchain_tasks::skills::Skill::Learned(skillchain_tasks::skills::LearnedSkill::Reach(r)) = &stages[k].skill {
-                let p = skillchain_tasks::skills::reach_point(r.target, &r.offset, &q).unwrap();
+                let p = r.target_point(&q).unwrap();
                 let e: f64 = (0..3).map(|i| (q.ee.pos[i] - p[i]).powi(2)).sum::<f64>().sqrt();
                 if e < best.iter().map(|v| v * v).sum::<f64>().sqrt() { best = [0, 1, 2].map(|i| q.ee.pos[i] - p[i]); }
             }

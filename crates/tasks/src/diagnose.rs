@@ -1,13 +1,13 @@
 //! Hand-over facts: the few numbers that say how close a stage's end state came to its success test, named,
 //! for `eval --json` to summarise over the episodes in which the stage failed.
 use crate::quantities::{Objects, Quantities};
-use crate::skills::{align_errors_sq, reach_point, up_axis_cosine, LearnedSkill, Skill};
+use crate::skills::{align_errors_sq, up_axis_cosine, LearnedSkill, Skill};
 
 /// Named facts of the state `q` as stage `skill` sees it (distances in m, angles in rad, flags 0/1).
 pub fn facts(skill: &Skill, q: &Quantities) -> Vec<(&'static str, f64)> {
     let grasping = ("grasping", f64::from(u8::from(q.grasping)));
     match (skill, &q.objects) {
-        (Skill::Learned(LearnedSkill::Reach(s)), _) => match reach_point(s.target, &s.offset, q) {
+        (Skill::Learned(LearnedSkill::Reach(s)), _) => match s.target_point(q) {
             Some(t) => vec![
                 ("xy_error_m", (q.ee.pos[0] - t[0]).hypot(q.ee.pos[1] - t[1])),
                 ("z_error_m", q.ee.pos[2] - t[2]),

@@ -41,6 +41,12 @@ pub struct ReachSkill {
     /// Target offset added to the target point, m (e.g. "over the base block", "above the nut handle").
     #[serde(default)]
     pub offset: [f64; 3],
+    /// Moves the target this far along the nut's handle, away from the ring, m (our extension; default 0 =
+    /// Eq. 19's target, the handle site). The square nut's handle site is 10.25 mm from its ring and a finger
+    /// pad is 18 mm wide, so a hand centred on the site has 1.25 mm between pad and ring; one that comes
+    /// down a little short lands on the ring and tips the nut.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub along_handle: f64,
     /// Diagonal of K (Table 2): door (-0.5, -2, -4), other reaches (-2, -2, -1).
     pub k: [f64; 3],
     /// Squared-error success thresholds per axis, m^2: door 7.5e-5 each (Eq. 12); others
@@ -79,6 +85,22 @@ pub struct ReachSkill {
 
 fn is_zero(x: &f64) -> bool {
     *x == 0.0
+}
+
+impl ReachSkill {
+    /// The point the reach drives the grip site to: the target plus `offset`, moved `along_handle` along the
+    /// line from the nut's centre to its handle; `None` where the target (or, with `along_handle`, a nut) is
+    /// not in the scene.
+    pub fn target_point(&self, q: &Quantities) -> Option<[f64; 3]> {
+        let p = reach_point(self.target, &self.offset, q)?;
+        if self.along_handle == 0.0 {
+            return Some(p);
+        }
+        let Objects::Nut { nut, handle_pos, .. } = &q.objects else { return None };
+        let d = [0, 1, 2].map(|i| handle_pos[i] - nut.pos[i]);
+        let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        (n > 0.0).then(|| [0, 1, 2].map(|i| p[i] + self.along_handle * d[i] / n))
+    }
 }
 
 /// Turning/pulling: r = K_o (Theta_o - Theta)^2 + r_e (Table 3); success (Theta_o - Theta)^2 < threshold
@@ -239,7 +261,9 @@ impl LearnedSkill {
                 thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
                 cost("k_held_xy", &[s.k_held_xy])?;
                 thr("success_held_xy", &s.success_held_xy.into_iter().collect::<Vec<_>>())?;
-                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
+                ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")?;
+                ok(s.along_handle.is_finite(), "along_handle", "must be finite")?;
+                ok(s.along_handle == 0.0 || s.target == ReachTarget::NutHandle, "along_handle", "applies to the nut-handle target only")
             }
             LearnedSkill::Turn(s) => {
                 cost("k", &[s.k])?;
@@ -287,7 +311,7 @@ impl LearnedSkill {
         out.fill(0.0);
         match self {
             LearnedSkill::Reach(s) => {
-                let Some(t) = reach_point(s.target, &s.offset, q) else { return };
+                let Some(t) = s.target_point(q) else { return };
                 let e2 = sq_errors(&q.ee.pos, &t);
                 let held = if s.k_held_xy == 0.0 { 0.0 } else { s.k_held_xy * held_xy(q).unwrap_or(0.0) };
                 out.copy_from_slice(&[weighted(&s.k, &e2), s.k_distance * distance(&e2), s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat)), held]);
@@ -320,7 +344,7 @@ impl LearnedSkill {
         match self {
             LearnedSkill::Staged(s) => crate::end_to_end::evaluate(s, q),
             LearnedSkill::Reach(s) => {
-                let t = reach_point(s.target, &s.offset, q)?;
+                let t = s.target_point(q)?;
                 let e2 = sq_errors(&q.ee.pos, &t);
                 let linear = s.k_distance * distance(&e2);
                 let tilt = s.k_tilt * (1.0 - tool_down_cosine(&q.ee.quat));
