@@ -131,24 +131,10 @@ pub struct AlignSkill {
     pub success_pitch_sq: f64,
     /// Eq. 18: 0.001.
     pub success_yaw_sq: f64,
-    /// Weight of an added linear term `k_linear * (|dtheta| + |dphi|)`, rad (our extension; default 0 = the
-    /// paper's Eq. 10). Eq. 10's slope vanishes at the target (0.064 per rad at Eq. 18's yaw bound), so a
-    /// deterministic actor can settle just outside the box; the linear term's slope does not vanish. The
-    /// train CSV logs it inside the `pitch` and `yaw` terms.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub k_linear: f64,
     /// Holding the hand near a point while it turns (our shaping; default none = the paper's Eq. 10 and 18,
     /// orientation only, under which the arm is free to carry the hand away while it turns).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold: Option<AlignHold>,
-}
-
-impl AlignSkill {
-    /// The pitch and yaw parts of the reward from the squared differences: Eq. 10's quadratic costs plus the
-    /// linear term.
-    fn angle_costs(&self, dpitch2: f64, dyaw2: f64) -> [f64; 2] {
-        [self.k_pitch * dpitch2 + self.k_linear * dpitch2.sqrt(), self.k_yaw * dyaw2 + self.k_linear * dyaw2.sqrt()]
-    }
 }
 
 /// The align's hold point: the reward adds `k * |P_ee - (P_nh + offset)|` (linear, m), and, with `radius`
@@ -285,7 +271,7 @@ impl LearnedSkill {
                 ok(s.target.is_finite(), "target", "must be finite")
             }
             LearnedSkill::Align(s) => {
-                cost("k_pitch/k_yaw/k_linear", &[s.k_pitch, s.k_yaw, s.k_linear])?;
+                cost("k_pitch/k_yaw", &[s.k_pitch, s.k_yaw])?;
                 thr("success_pitch_sq/success_yaw_sq", &[s.success_pitch_sq, s.success_yaw_sq])?;
                 let Some(h) = &s.hold else { return Ok(()) };
                 cost("hold.k", &[h.k])?;
@@ -333,8 +319,7 @@ impl LearnedSkill {
             LearnedSkill::Align(s) => {
                 let Some([dpitch2, dyaw2]) = align_errors_sq(q) else { return };
                 let hold = s.hold.and_then(|h| Some(h.k * h.distance(q)?)).unwrap_or(0.0);
-                let [pitch, yaw] = s.angle_costs(dpitch2, dyaw2);
-                out.copy_from_slice(&[pitch, yaw, hold]);
+                out.copy_from_slice(&[s.k_pitch * dpitch2, s.k_yaw * dyaw2, hold]);
             }
             LearnedSkill::Assemble(s) => {
                 let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
@@ -382,8 +367,7 @@ impl LearnedSkill {
             }
             LearnedSkill::Align(s) => {
                 let [dpitch2, dyaw2] = align_errors_sq(q)?;
-                let [pitch, yaw] = s.angle_costs(dpitch2, dyaw2);
-                let r = pitch + yaw;
+                let r = s.k_pitch * dpitch2 + s.k_yaw * dyaw2;
                 let aligned = dpitch2 < s.success_pitch_sq && dyaw2 < s.success_yaw_sq;
                 let Some(h) = &s.hold else { return Some((r, aligned)) };
                 let d = h.distance(q)?;

@@ -39,28 +39,6 @@ fn align_reward_and_success_eq10_eq18() {
 }
 
 #[test]
-fn align_linear_term_adds_k_linear_times_each_absolute_angle_difference() {
-    let mut s = skill(TaskKind::NutRound, "align");
-    if let Skill::Learned(LearnedSkill::Align(a)) = &mut s {
-        a.k_linear = -0.5;
-    }
-    // Pitch 0.05, yaw 0.02 rad as above: -(0.0025 + 0.0004) - 0.5 * (0.05 + 0.02).
-    let q = nut_q([0.0, 0.05, 0.02], [0.0; 3], 0.0);
-    let (r, ok) = evaluate(&s, &q).unwrap();
-    assert_relative_eq!(r, -(0.0025 + 0.0004) - 0.5 * 0.07, epsilon = 1e-12);
-    assert!(ok, "the term changes the reward, not Eq. 18's box");
-    let Skill::Learned(learned) = &s else { unreachable!() };
-    let mut terms = vec![0.0; learned.term_names().len()];
-    learned.terms(&q, &mut terms);
-    assert_relative_eq!(terms[0], -0.0025 - 0.025, epsilon = 1e-12);
-    assert_relative_eq!(terms[1], -0.0004 - 0.01, epsilon = 1e-12);
-    if let Skill::Learned(LearnedSkill::Align(a)) = &mut s {
-        a.k_linear = 0.1;
-    }
-    assert!(s.validate().unwrap_err().contains("k_linear"), "a positive weight would reward misalignment");
-}
-
-#[test]
 fn align_hold_adds_a_linear_cost_and_a_radius_to_success() {
     let mut s = skill(TaskKind::NutRound, "align");
     let Skill::Learned(LearnedSkill::Align(a)) = &mut s else { panic!("align is learned") };

@@ -137,7 +137,7 @@ fn default_chain(shape: NutShape) -> Vec<StageConfig> {
         // "Above the nut handle": 10 cm over it.
         learned("reach-above", reach(ReachTarget::NutHandle, [0.0, 0.0, 0.1], REACH_K, REACH_SUCCESS, false), Open, 2000),
         // Eq. 10 / 18.
-        learned("align", Skill::Learned(LearnedSkill::Align(AlignSkill { k_pitch: -1.0, k_yaw: -1.0, success_pitch_sq: 0.01, success_yaw_sq: 0.001, k_linear: 0.0, hold: None })), Open, 2000),
+        learned("align", Skill::Learned(LearnedSkill::Align(AlignSkill { k_pitch: -1.0, k_yaw: -1.0, success_pitch_sq: 0.01, success_yaw_sq: 0.001, hold: None })), Open, 2000),
         learned("reach-handle", reach(ReachTarget::NutHandle, [0.0; 3], REACH_K, REACH_SUCCESS, false), Open, 6000),
         scripted("grasp", grasp(), Closed),
         // Eq. 11 / 20.
