@@ -1,13 +1,13 @@
 """How much the shipped square-nut reach-handle tips the nut, and how much less it does when steered further
 out along the handle (RESULTS.md, square nut).
 
-    .venv/bin/python examples/python/probe_handle_tilt.py [--task nut-square] [--states 60]
+    .venv/bin/python examples/python/probe_handle_tilt.py [--task nut-square] [--states 60] [--policies DIR]
 
 For each distinct start state of the reach-handle's pool (the shipped earlier stages' hand-overs, pool seed
-11) it runs the shipped reach-handle actor (mean actions) and reads the nut's tilt from the observation. With
-`shift` > 0 the actor sees the handle `shift` metres further out along the line from the nut's centre
-through the handle site, so it goes there; an episode then ends when the grip site is inside Eq. 19's box
-around that point.
+11) it runs the reach-handle actor (mean actions) until the stage's own success or its horizon, and reads the
+nut's tilt from the observation. With `shift` > 0 the actor sees the handle `shift` metres further out along
+the line from the nut's centre through the handle site, so it goes there; an episode then ends when the
+grip site is inside Eq. 19's box around that point.
 """
 import argparse
 
@@ -43,11 +43,12 @@ def episode(env, actor, seed, shift):
     obs, _ = env.reset(seed=seed)
     start, min_x = tilt_deg(obs[QUAT]), 1.0
     for _ in range(300):
-        obs, _, _, truncated, _ = env.step(actor.act(shifted(obs, shift)))
+        obs, _, terminated, truncated, _ = env.step(actor.act(shifted(obs, shift)))
         local = rotation(obs[QUAT]).T @ (obs[EE] - obs[NUT])
         if local[2] < 0.025 and abs(local[1]) < 0.05:
             min_x = min(min_x, local[0])
-        if np.all((obs[EE] - shifted(obs, shift)[HANDLE]) ** 2 < SUCCESS_SQ) or truncated:
+        arrived = terminated if shift == 0.0 else np.all((obs[EE] - shifted(obs, shift)[HANDLE]) ** 2 < SUCCESS_SQ)
+        if arrived or truncated:
             break
     return obs[NUT].round(5).tobytes(), tilt_deg(obs[QUAT]) - start, min_x
 
@@ -57,10 +58,11 @@ def main():
     ap.add_argument("--task", default="nut-square")
     ap.add_argument("--states", type=int, default=60)
     ap.add_argument("--shifts", type=float, nargs="+", default=[0.0, 0.0075, 0.012])
+    ap.add_argument("--policies", help="a run or policies directory (default policies/<task>/paper)")
     args = ap.parse_args()
-    actor = skillchain.load_policy(f"policies/{args.task}/paper/reach-handle/policy.safetensors")
-    env = skillchain.make(args.task, stage="reach-handle", policies=f"policies/{args.task}/paper",
-                          pool_size=args.states, pool_seed=11)
+    policies = args.policies or f"policies/{args.task}/paper"
+    actor = skillchain.load_policy(f"{policies}/reach-handle/policy.safetensors")
+    env = skillchain.make(args.task, stage="reach-handle", policies=policies, pool_size=args.states, pool_seed=11)
     for shift in args.shifts:
         seen, rows = set(), []
         for seed in range(1000, 1000 + 4 * args.states):
