@@ -31,10 +31,6 @@ pub struct EnvConfig {
     /// position half of S~_n). Default 1: the paper's raw metres. Our extension: with 10 a 1 cm reach error
     /// is 0.1 network input units instead of 0.01, so the critic can resolve the Eq. 15-20 success boxes.
     pub difference_scale: f64,
-    /// Factor on the orientation half of S~_n (Table 1: the tool frame's roll, pitch and yaw minus the
-    /// nut's, rad). Default 1: the paper's raw radians. Our extension, as `difference_scale` for the angles:
-    /// Eq. 18's yaw box (0.032 rad) is 0.032 network input units at 1 and 0.32 at 10.
-    pub angle_difference_scale: f64,
 }
 
 /// Door assembly pose, sampled per episode (world frame, offsets from the nominal pose in door.xml).
@@ -97,7 +93,6 @@ impl Default for EnvConfig {
             stack: StackPlacement::default(),
             nut: NutPlacement::default(),
             difference_scale: 1.0,
-            angle_difference_scale: 1.0,
         }
     }
 }
@@ -168,7 +163,6 @@ impl EnvConfig {
         check_range(self.nut.y_square, "env.nut.y_square")?;
         check_range(self.nut.y_round, "env.nut.y_round")?;
         check_range(self.nut.yaw, "env.nut.yaw")?;
-        check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")?;
-        check(self.angle_difference_scale.is_finite() && self.angle_difference_scale > 0.0, "env.angle_difference_scale", "must be finite and > 0")
+        check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")
     }
 }

@@ -96,8 +96,7 @@ impl TaskEnv {
 
     /// Writes the observation of the current state into `out` (cleared first), in the task's Table-1 layout
     /// (`TaskKind::obs_layout`): the robot part, then the objects'; every positional difference is
-    /// multiplied by `env.difference_scale` and the nut's angle differences by `env.angle_difference_scale`
-    /// (1 = paper).
+    /// multiplied by `env.difference_scale` (1 = paper).
     pub fn observe_into(&self, q: &Quantities, out: &mut Vec<f32>) {
         out.clear();
         let ee = &q.ee;
@@ -108,7 +107,7 @@ impl TaskEnv {
         push(out, &joints.map(f64::sin));
         push(out, &self.sim.arm_qd());
         push(out, &self.sim.gripper_state());
-        Objects::observe(q, self.config.difference_scale, self.config.angle_difference_scale, out);
+        Objects::observe(q, self.config.difference_scale, out);
     }
 
     /// The observation of the current state.

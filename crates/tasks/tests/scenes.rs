@@ -234,23 +234,6 @@ fn difference_scale_multiplies_only_the_difference_fields() {
 }
 
 #[test]
-fn angle_difference_scale_multiplies_only_the_nut_angle_differences() {
-    let plain = env(TaskKind::NutRound).observation();
-    let config = EnvConfig { angle_difference_scale: 10.0, ..EnvConfig::default() };
-    let mut scaled_env = TaskEnv::new(TaskKind::NutRound, config).unwrap();
-    scaled_env.reset(7);
-    let scaled = scaled_env.observation();
-    let rpy = TaskKind::NutRound.obs_layout().range("ee_minus_nut_rpy").unwrap();
-    assert!(rpy.clone().any(|i| plain[i].abs() > 1e-3), "the start pose has some angle difference to scale");
-    for i in 0..plain.len() {
-        let expected = if rpy.contains(&i) { 10.0 * plain[i] } else { plain[i] };
-        assert!((scaled[i] - expected).abs() < 1e-5, "[{i}]: {} vs {expected}", scaled[i]);
-    }
-    let bad = EnvConfig { angle_difference_scale: 0.0, ..EnvConfig::default() };
-    assert!(bad.validate().unwrap_err().to_string().contains("env.angle_difference_scale"));
-}
-
-#[test]
 fn every_task_module_registers_a_scene_a_layout_and_a_chain_that_fit_each_other() {
     for task in TaskKind::ALL {
         let spec = task.spec();

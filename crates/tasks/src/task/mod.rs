@@ -184,13 +184,12 @@ impl ObjectHandles {
 }
 
 impl Objects {
-    /// Appends the object part of the observation (Table 1) of `q`, positional differences times `scale`
-    /// and the nut's angle differences times `angle_scale`.
-    pub(crate) fn observe(q: &Quantities, scale: f64, angle_scale: f64, out: &mut Vec<f32>) {
+    /// Appends the object part of the observation (Table 1) of `q`, positional differences times `scale`.
+    pub(crate) fn observe(q: &Quantities, scale: f64, out: &mut Vec<f32>) {
         match &q.objects {
             Objects::Door { .. } => door::observe(q, scale, out),
             Objects::Stack { .. } => stack::observe(q, scale, out),
-            Objects::Nut { .. } => nut::observe(q, scale, angle_scale, out),
+            Objects::Nut { .. } => nut::observe(q, scale, out),
         }
     }
 

@@ -102,14 +102,13 @@ impl TaskScene for NutHandles {
 }
 
 /// The object part of the observation (Table 1): S_n (position, quaternion), S~_n (position and
-/// orientation differences), P_nh, P~_nh, P_p, P~_p; positional differences times `scale`, the orientation
-/// difference times `angle_scale`.
-pub(super) fn observe(q: &Quantities, scale: f64, angle_scale: f64, out: &mut Vec<f32>) {
+/// orientation differences), P_nh, P~_nh, P_p, P~_p.
+pub(super) fn observe(q: &Quantities, scale: f64, out: &mut Vec<f32>) {
     let Objects::Nut { nut, nut_rpy, handle_pos, peg_pos, .. } = &q.objects else { unreachable!("nut quantities") };
     push(out, &nut.pos);
     push(out, &nut.quat);
     push_difference(out, &q.ee.pos, &nut.pos, scale);
-    push(out, &orientation_difference(&q.ee.rpy, nut_rpy).map(|a| a * angle_scale));
+    push(out, &orientation_difference(&q.ee.rpy, nut_rpy));
     push(out, handle_pos);
     push_difference(out, &q.ee.pos, handle_pos, scale);
     push(out, peg_pos);
