@@ -20,14 +20,11 @@ pub struct TrainBench {
     pub task: String,
     pub stage: String,
     pub threads: usize,
-    /// Whether the env step ran beside the update (`sac.overlap_env_step`, threads > 1 only).
-    pub overlap_env_step: bool,
     /// Env steps per second of training (act, step, store, one update) over the timed steps.
     pub train_env_steps_per_s: f64,
     /// Gradient updates per second over the timed steps (one per env step).
     pub updates_per_s: f64,
-    /// Share of the training time outside the updates (acting, stepping the env, storing), `1 - update_share`
-    /// (with the env step beside the update, the time the env step adds to it).
+    /// Share of the training time outside the updates (acting, stepping the env, storing), `1 - update_share`.
     pub env_share: f64,
     /// Time of as many updates alone, on the same buffer, over the training time.
     pub update_share: f64,
@@ -68,7 +65,6 @@ pub fn bench_train(task: TaskKind, stage: &str, steps: usize, threads: usize, cf
         task: task.name().into(),
         stage: stage.into(),
         threads,
-        overlap_env_step: threads > 1 && sac.overlap_env_step,
         train_env_steps_per_s: steps as f64 / train_s,
         updates_per_s: steps as f64 / train_s,
         env_share: 1.0 - update_share,

@@ -75,11 +75,6 @@ pub struct SacConfig {
     /// phases, so leave it at 1 when other runs share the cores. Default 1, with which the shipped policies
     /// were trained.
     pub threads: usize,
-    /// With `threads` > 1, take each training step's env step on the calling thread while the helper
-    /// threads start on that step's update, which then draws its batch before the step's own transition is
-    /// stored (one step of data lag; the policy that acts is the same as without it). The batch is cut into
-    /// 4 shards per thread, claimed by whichever thread is free. Default true; no effect with one thread.
-    pub overlap_env_step: bool,
     /// Entropy temperature mode. Default automatic (see [`EntropyCoef::default`]).
     pub entropy: EntropyCoef,
     /// Lower bound of the actor's log standard deviation. Default −5 (CleanRL).
@@ -111,7 +106,6 @@ impl Default for SacConfig {
             anchor_weight: 0.0,
             parallel_critics: false,
             threads: 1,
-            overlap_env_step: true,
             entropy: EntropyCoef::default(),
             log_std_min: -5.0,
             log_std_max: 2.0,

@@ -5,11 +5,9 @@
 //! part of one env step or update phase — and a thread pool that hands work to sleeping workers (rayon)
 //! pays it two or three times per job. Spinning is bounded by [`SPIN`], so idle lanes cost nothing.
 //! Which thread runs which chunk never changes a result: chunks are fixed by the item count.
-//! [`Lanes::run_after`] lets the calling thread do other work first (the env step of a training step)
-//! while the helpers start, items then claimed by whichever lane is free.
 use std::any::Any;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
@@ -159,57 +157,6 @@ impl Lanes {
     }
 }
 
-/// `items` shared between the lanes of one [`Lanes::run_after`], each index handed out once.
-struct Claimed<T> {
-    items: *mut T,
-    len: usize,
-    next: AtomicUsize,
-}
-// SAFETY: every index is claimed by exactly one thread (`fetch_add`), so no item is aliased; `T: Send`.
-unsafe impl<T: Send> Sync for Claimed<T> {}
-
-impl<T> Claimed<T> {
-    /// Runs `f` on unclaimed items until none is left.
-    fn drain(&self, f: &(dyn Fn(usize, &mut T) + Sync)) {
-        loop {
-            let i = self.next.fetch_add(1, Ordering::AcqRel);
-            if i >= self.len {
-                return;
-            }
-            // SAFETY: `i < len` was claimed by this thread alone, and `run_after` keeps `items` borrowed.
-            f(i, unsafe { &mut *self.items.add(i) });
-        }
-    }
-}
-
-impl Lanes {
-    /// Runs `first()` on this thread while the helpers start on `items`, then joins them: every item is
-    /// claimed by whichever lane is free next (an atomic counter), so a long `first` does not leave this
-    /// thread's share undone. Results must not depend on which lane ran an item (each writes only its
-    /// own). `first` needs no `Send`: it never leaves this thread. A panic anywhere is re-raised here
-    /// after every lane has stopped.
-    pub fn run_after<T: Send>(&self, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync), first: &mut dyn FnMut()) {
-        let _busy = self.busy.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        let claimed = Claimed { items: items.as_mut_ptr(), len: items.len(), next: AtomicUsize::new(0) };
-        let claimed = &claimed;
-        let mut jobs: Vec<Box<dyn FnMut() + Send + '_>> =
-            self.helpers.iter().map(|_| Box::new(move || claimed.drain(f)) as Box<dyn FnMut() + Send + '_>).collect();
-        let posted: Vec<(usize, u64)> = jobs.iter_mut().enumerate().map(|(h, job)| (h, self.helpers[h].post(job.as_mut()))).collect();
-        let mine = catch_unwind(AssertUnwindSafe(|| {
-            first();
-            claimed.drain(f);
-        }));
-        let theirs: Vec<Box<dyn Any + Send>> = posted.into_iter().filter_map(|(h, g)| self.helpers[h].wait(g)).collect();
-        drop(jobs);
-        if let Err(p) = mine {
-            resume_unwind(p);
-        }
-        if let Some(p) = theirs.into_iter().next() {
-            resume_unwind(p);
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,31 +184,5 @@ mod tests {
         assert!(r.is_err());
         lanes.run(&mut items, &|_, it| *it += 1);
         assert_eq!(items, vec![1; 4]);
-    }
-
-    #[test]
-    fn run_after_runs_first_on_the_caller_and_every_item_once() {
-        let lanes = Lanes::with_helpers(1);
-        let caller = thread::current().id();
-        for n in [0, 1, 2, 5, 16] {
-            let mut items: Vec<u32> = vec![0; n];
-            let mut ran_here = false;
-            lanes.run_after(&mut items, &|i, it: &mut u32| *it += u32::try_from(i).unwrap() + 1, &mut || {
-                ran_here = thread::current().id() == caller;
-                thread::sleep(Duration::from_millis(2));
-            });
-            assert!(ran_here);
-            assert_eq!(items, (1..=u32::try_from(n).unwrap()).collect::<Vec<_>>(), "{n}");
-        }
-    }
-
-    #[test]
-    fn a_panic_in_first_reaches_the_caller_after_the_helpers_finish() {
-        let lanes = Lanes::with_helpers(1);
-        let mut items = vec![0u32; 8];
-        let r = catch_unwind(AssertUnwindSafe(|| lanes.run_after(&mut items, &|_, it| *it += 1, &mut || panic!("first"))));
-        assert!(r.is_err());
-        lanes.run(&mut items, &|_, it| *it += 1);
-        assert_eq!(items, vec![2; 8], "the helper did every item, then `run` added one");
     }
 }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::buffer::{Batch, ReplayBuffer};
 use crate::config::SacConfig;
-use crate::env::{Env, StepResult};
+use crate::env::Env;
 use crate::error::{SacError, TrainError};
 use crate::policy::Policy;
 use crate::rng::{stream, Stream};
@@ -98,8 +98,7 @@ impl Trainer {
     /// acts (uniform random before `learning_starts` unless warm-started, then the stochastic policy),
     /// stores the transition (`terminated` only masks bootstrapping; a truncated step keeps its real final obs),
     /// runs `updates_per_step` updates once the buffer holds max(batch, learning_starts), and returns a
-    /// summary when the episode ended. With [`Sac::overlaps`] (and a warm buffer) the first update draws
-    /// its batch before the transition is stored and runs beside the env step.
+    /// summary when the episode ended.
     pub fn step<E: Env>(&mut self, env: &mut E) -> Result<Option<EpisodeSummary>, TrainError<E::Error>> {
         let (obs_dim, act_dim) = (self.sac.obs_dim(), self.sac.act_dim());
         check_len("action_dim", act_dim, env.action_dim())?;
@@ -117,16 +116,13 @@ impl Trainer {
         } else {
             self.sac.act_into(&ep.obs, false, &mut self.action);
         }
-        let result = if self.sac.overlaps() && self.buffer.len() >= self.update_threshold() {
-            self.step_beside_update(env, &ep.obs)?
-        } else {
-            let result = self.step_and_store(env, &ep.obs)?;
-            self.maybe_update(self.sac.config().updates_per_step)?;
-            result
-        };
+        let result = env.step(&self.action).map_err(TrainError::Env)?;
+        check_len("step observation", obs_dim, result.obs.len())?;
+        self.buffer.push(&ep.obs, &self.action, result.reward, &result.obs, result.terminated);
         self.counters.env_steps += 1;
         ep.length += 1;
         ep.ret += f64::from(result.reward);
+        self.maybe_update()?;
         if result.terminated || result.truncated {
             let summary = EpisodeSummary {
                 episode: self.counters.episodes,
@@ -178,48 +174,13 @@ impl Trainer {
         self.sac.anchor.is_some()
     }
 
-    /// Steps `env` with the chosen action and stores the transition from `obs`.
-    fn step_and_store<E: Env>(&mut self, env: &mut E, obs: &[f32]) -> Result<StepResult, TrainError<E::Error>> {
-        let result = env.step(&self.action).map_err(TrainError::Env)?;
-        check_len("step observation", self.sac.obs_dim(), result.obs.len())?;
-        self.buffer.push(obs, &self.action, result.reward, &result.obs, result.terminated);
-        Ok(result)
-    }
-
-    /// The step's first update drawn from the buffer as it is, run beside the env step and the storing of
-    /// its transition (`sac.overlap_env_step`), then the step's other updates.
-    fn step_beside_update<E: Env>(&mut self, env: &mut E, obs: &[f32]) -> Result<StepResult, TrainError<E::Error>> {
-        self.buffer.sample_into(&mut self.sample_rng, &mut self.batch);
-        let Trainer { sac, buffer, batch, action, .. } = self;
-        let mut stepped = None;
-        let stats = sac.update_after(batch, &mut || {
-            let result = env.step(action).map_err(TrainError::Env).and_then(|r| {
-                check_len("step observation", buffer.obs_dim(), r.obs.len())?;
-                Ok(r)
-            });
-            if let Ok(r) = &result {
-                buffer.push(obs, action, r.reward, &r.obs, r.terminated);
-            }
-            stepped = Some(result);
-        })?;
-        self.last_update = Some(stats);
-        let result = stepped.expect("update_after runs its first step")?;
-        self.maybe_update(self.sac.config().updates_per_step - 1)?;
-        Ok(result)
-    }
-
-    /// Transitions the buffer must hold before updates start: max(batch, learning_starts).
-    fn update_threshold(&self) -> usize {
+    /// Runs the configured number of updates if the buffer is warm enough.
+    fn maybe_update(&mut self) -> Result<(), SacError> {
         let cfg = self.sac.config();
-        cfg.batch.max(cfg.learning_starts)
-    }
-
-    /// Runs `updates` updates if the buffer is warm enough.
-    fn maybe_update(&mut self, updates: usize) -> Result<(), SacError> {
-        if self.buffer.len() < self.update_threshold() {
+        if self.buffer.len() < cfg.batch.max(cfg.learning_starts) {
             return Ok(());
         }
-        for _ in 0..updates {
+        for _ in 0..cfg.updates_per_step {
             self.buffer.sample_into(&mut self.sample_rng, &mut self.batch);
             self.last_update = Some(self.sac.update(&self.batch)?);
         }
@@ -372,26 +333,5 @@ mod tests {
         assert_eq!(a, b);
         assert_ne!(a[0].reset_seed, a[1].reset_seed);
         assert_ne!(run(5)[0].reset_seed, a[0].reset_seed);
-    }
-
-    #[test]
-    fn an_overlapped_env_step_keeps_the_update_schedule_and_replays_bit_for_bit() {
-        let env = PointMass::new(0.1, 30);
-        let run = |overlap: bool| {
-            let cfg = SacConfig { threads: 2, overlap_env_step: overlap, ..small_config(40) };
-            let mut t = Trainer::new(4, 2, &cfg, 3).expect("valid");
-            let mut env = env.clone();
-            let updates: Vec<u64> = (0..120).map(|_| {
-                t.step(&mut env).expect("toy env");
-                t.updates()
-            }).collect();
-            (updates, t.agent().actor_params().iter().map(|v| v.to_bits()).collect::<Vec<u32>>(), t.buffer().len())
-        };
-        let (a, b, plain) = (run(true), run(true), run(false));
-        assert_eq!(a, b, "the same seed and threads replay bit for bit");
-        assert_eq!(a.0, plain.0, "one update per step from the same step on");
-        assert_eq!(a.0[39], 1);
-        assert_eq!(a.2, 120, "every transition stored");
-        assert_ne!(a.1, plain.1, "the overlapped update drew its batches a transition earlier");
     }
 }

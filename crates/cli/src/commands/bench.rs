@@ -58,9 +58,6 @@ pub struct TrainArgs {
     /// Threads of each update: the batch split into that many shards (`sac.threads`).
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     threads: usize,
-    /// With threads > 1, run the env step after the update instead of beside it (`sac.overlap_env_step = false`).
-    #[arg(long)]
-    no_overlap: bool,
     /// Recipe whose shipped policies hand over the stage's start states (policies/<task>/<recipe>).
     #[arg(long, default_value = "paper")]
     recipe: String,
@@ -134,16 +131,14 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<()> {
             Ok(())
         }
         BenchCommand::Train(a) => {
-            let PolicySource { dir, mut cfg, .. } = policy_source(a.task, Some(&a.recipe), None, None)?;
-            cfg.sac.overlap_env_step = !a.no_overlap;
+            let PolicySource { dir, cfg, .. } = policy_source(a.task, Some(&a.recipe), None, None)?;
             let r = bench_train(a.task, &a.stage, a.steps, a.threads, &cfg, &dir).with_context(|| format!("benchmarking {} {} with the policies in {}", a.task, a.stage, dir.display()))?;
             if a.json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {
                 println!(
-                    "{} {} threads {}{}: {:.1} training env steps/s ({:.0} % in updates, {:.0} % acting and stepping)",
-                    r.task, r.stage, r.threads, if r.overlap_env_step { " (env step beside the update)" } else { "" }, r.train_env_steps_per_s,
-                    100.0 * r.update_share, 100.0 * r.env_share
+                    "{} {} threads {}: {:.1} training env steps/s ({:.0} % in updates, {:.0} % acting and stepping)",
+                    r.task, r.stage, r.threads, r.train_env_steps_per_s, 100.0 * r.update_share, 100.0 * r.env_share
                 );
             }
             Ok(())

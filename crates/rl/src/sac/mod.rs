@@ -164,7 +164,7 @@ impl Sac {
         let c1 = Mlp::new(critic_shape.clone(), &mut init);
         let targets = [c0.clone(), c1.clone()];
         let critic_hp = adam_params(cfg, cfg.critic_lr);
-        let shard_rows = shards::Shard::split_batch(cfg.batch, shards::Shard::count(cfg));
+        let shard_rows = shards::Shard::split_batch(cfg.batch, cfg.threads);
         let (log_alpha, alpha_adam, target_entropy) = match cfg.entropy {
             EntropyCoef::Fixed { alpha } => ((alpha as f32).ln(), None, 0.0),
             EntropyCoef::Auto { initial_alpha, target_entropy, lr } => (
@@ -190,7 +190,7 @@ impl Sac {
             updates: 0,
             last_stats: UpdateStats::default(),
             work: Workspace::new(obs_dim, act_dim, cfg.batch, &actor_shape, &critic_shape),
-            lanes: std::sync::Arc::new(crate::lanes::Lanes::new(shard_rows.len().min(cfg.threads))),
+            lanes: std::sync::Arc::new(crate::lanes::Lanes::new(shard_rows.len())),
             shards: shard_rows.into_iter().map(|rows| shards::Shard::new(obs_dim, act_dim, rows, &actor_shape, &critic_shape)).collect(),
         })
     }
@@ -217,32 +217,15 @@ impl Sac {
     /// `actor_warmup_updates` are done) actor and α, then Polyak averaging of the targets. α in all losses
     /// is its value at the start of the update.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateStats, SacError> {
-        self.update_after(batch, &mut || {})
-    }
-
-    /// Whether [`Sac::update_after`] runs its `first` beside the update (`threads` > 1 and
-    /// `overlap_env_step`) rather than before it.
-    pub fn overlaps(&self) -> bool {
-        self.cfg.overlap_env_step && !self.shards.is_empty()
-    }
-
-    /// [`Sac::update`] with `first()` run on this thread while the helper threads start on the critics'
-    /// gradients (see [`Sac::overlaps`]; otherwise `first()` runs before the update). The update reads
-    /// only `batch`, so `first` may change whatever `batch` was drawn from. The result is the same
-    /// whichever thread computes which shard.
-    pub fn update_after(&mut self, batch: &Batch, first: &mut dyn FnMut()) -> Result<UpdateStats, SacError> {
         self.check_batch(batch)?;
         fill_normal(&mut self.update_rng, &mut self.work.eps_next);
         fill_normal(&mut self.update_rng, &mut self.work.eps_pi);
         let alpha = self.alpha();
         let sharded = !self.shards.is_empty();
-        if !self.overlaps() {
-            first();
-        }
         // The targets' Polyak move reads only the stepped critics, so it comes right after their step.
         let (critic_loss, q_mean) = if sharded {
             self.load_shards(batch);
-            let out = self.sharded_critic_grads(alpha, first);
+            let out = self.sharded_critic_grads(alpha);
             self.sharded_critic_steps();
             out
         } else {

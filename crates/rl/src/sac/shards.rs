@@ -9,7 +9,6 @@ use super::losses;
 use super::{Sac, Trainable, Workspace};
 use crate::adam::AdamStep;
 use crate::buffer::Batch;
-use crate::config::SacConfig;
 use crate::mlp::{polyak, Mlp, MlpShape};
 use std::sync::Arc;
 
@@ -25,14 +24,7 @@ pub(crate) struct Shard {
 }
 
 impl Shard {
-    /// Shards of an update under `cfg`: one per thread, or 4 per thread when the env step overlaps the
-    /// update (`overlap_env_step`), so that the threads share the work evenly although the calling thread
-    /// starts late.
-    pub(crate) fn count(cfg: &SacConfig) -> usize {
-        if cfg.threads > 1 && cfg.overlap_env_step { std::env::var("SC_SPT").ok().and_then(|v| v.parse().ok()).unwrap_or(4) * cfg.threads } else { cfg.threads }
-    }
-
-    /// Rows per shard for a batch of `batch` rows in `threads` shards: empty (no sharding) for one
+    /// Rows per shard for a batch of `batch` rows on `threads` threads: empty (no sharding) for one
     /// thread or a batch too small to split, else `min(threads, batch)` near-equal shards.
     pub(crate) fn split_batch(batch: usize, threads: usize) -> Vec<usize> {
         let k = threads.min(batch);
@@ -135,22 +127,16 @@ impl Sac {
         }
     }
 
-    /// Critic targets, losses and gradients on the shards; with [`Sac::overlaps`], `first()` on this
-    /// thread while the helpers start on them. Returns (loss, mean Q1) of the whole batch.
-    pub(crate) fn sharded_critic_grads(&mut self, alpha: f32, first: &mut dyn FnMut()) -> (f32, f32) {
+    /// Critic targets, losses and gradients on the shards. Returns (loss, mean Q1) of the whole batch.
+    pub(crate) fn sharded_critic_grads(&mut self, alpha: f32) -> (f32, f32) {
         let inv_n = 1.0 / self.cfg.batch as f32;
-        let (lanes, overlaps) = (Arc::clone(&self.lanes), self.overlaps());
+        let lanes = Arc::clone(&self.lanes);
         let (nets, _, _, _, shards) = self.split();
-        let grads = |_: usize, s: &mut Shard| {
+        lanes.run(shards, &|_, s| {
             losses::critic_target(&nets, &mut s.work, &s.batch, alpha);
             let [c0, c1] = &mut s.critics;
             s.out = losses::critic_grads(&nets, &mut s.work, &s.batch, [c0, c1], inv_n);
-        };
-        if overlaps {
-            lanes.run_after(shards, &grads, first);
-        } else {
-            lanes.run(shards, &grads);
-        }
+        });
         shards.iter().fold((0.0, 0.0), |(l, q), s| (l + s.out.0, q + s.out.1))
     }
 

@@ -300,7 +300,7 @@ fn sharded_gradients_equal_the_whole_batch_gradients() {
             sac.critic_grads(&batch)
         } else {
             sac.load_shards(&batch);
-            sac.sharded_critic_grads(alpha, &mut || {})
+            sac.sharded_critic_grads(alpha)
         };
         let critic: Vec<f32> = if threads == 1 {
             sac.critics.iter().flat_map(|c| c.grads.clone()).collect()
@@ -338,33 +338,4 @@ fn sharded_gradients_equal_the_whole_batch_gradients() {
     close(&one.1, &two.1, "critic gradients");
     assert!((one.2 - two.2).abs() <= 1e-5 * (1.0 + one.2.abs()));
     close(&one.3, &two.3, "actor gradients");
-}
-
-#[test]
-fn an_update_beside_slow_work_on_the_calling_thread_gives_the_same_bits() {
-    let (obs, act, n) = (12, 3, 64);
-    let mut rng = crate::rng::stream(7, crate::rng::Stream::Sample);
-    let mut batch = crate::buffer::Batch::new(n, obs, act);
-    for v in batch.obs.iter_mut().chain(batch.next_obs.iter_mut()).chain(batch.action.iter_mut()).chain(batch.reward.iter_mut()) {
-        *v = rand::Rng::gen_range(&mut rng, -1.0..1.0);
-    }
-    let cfg = SacConfig { hidden: vec![16, 16], batch: n, buffer_size: n, threads: 2, ..SacConfig::default() };
-    let run = |delay_ms: u64| {
-        let mut sac = Sac::new(obs, act, &cfg, 4).expect("valid");
-        assert!(sac.overlaps());
-        let mut calls = 0;
-        for _ in 0..3 {
-            sac.update_after(&batch, &mut || {
-                calls += 1;
-                std::thread::sleep(std::time::Duration::from_millis(delay_ms));
-            })
-            .expect("fits");
-        }
-        assert_eq!(calls, 3, "first runs once per update");
-        [&sac.actor.net.params, &sac.critics[0].net.params, &sac.targets[1].params].into_iter().flatten().map(|v| v.to_bits()).collect::<Vec<u32>>()
-    };
-    // With a slow `first` the helper computes most shards, with none the calling thread shares them.
-    assert_eq!(run(0), run(5));
-    let no_overlap = SacConfig { overlap_env_step: false, ..cfg.clone() };
-    assert!(!Sac::new(obs, act, &no_overlap, 4).expect("valid").overlaps());
 }
