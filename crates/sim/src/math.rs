@@ -24,6 +24,19 @@ pub fn yaw_quat(angle: f64) -> [f64; 4] {
     [(angle / 2.0).cos(), 0.0, 0.0, (angle / 2.0).sin()]
 }
 
+/// `q` (w, x, y, z) turned about its own z axis by the multiple of `period` that brings its yaw (`yaw`, rad)
+/// within half a period of 0, with w >= 0: the same pose of a body that repeats every `period` about that
+/// axis. `period` 0 returns `q` as it is.
+pub fn quat_modulo_yaw(q: &[f64; 4], yaw: f64, period: f64) -> [f64; 4] {
+    if period <= 0.0 {
+        return *q;
+    }
+    let turns = (yaw / period).round();
+    let r = mat_mul(&quat_to_mat(q), &axis_angle_mat(&[0.0, 0.0, 1.0], -turns * period));
+    let out = mat_to_quat(&r);
+    if out[0] < 0.0 { out.map(|v| -v) } else { out }
+}
+
 /// Z-Y-X Euler angles (roll, pitch, yaw) of a row-major rotation matrix: R = Rz(yaw) Ry(pitch) Rx(roll).
 pub fn mat_to_rpy(r: &[f64; 9]) -> [f64; 3] {
     let pitch = (-r[6]).clamp(-1.0, 1.0).asin();
@@ -102,6 +115,29 @@ mod tests {
         assert_relative_eq!(rpy[0], roll, epsilon = 1e-12);
         assert_relative_eq!(rpy[1], pitch, epsilon = 1e-12);
         assert_relative_eq!(rpy[2], yaw, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn a_yaw_modulo_a_quarter_turn_lands_within_an_eighth_turn_of_zero() {
+        let quarter = PI / 2.0;
+        // (yaw, expected yaw after the reduction)
+        for (yaw, expected) in [(0.3, 0.3), (1.2, 1.2 - quarter), (3.0, 3.0 - 2.0 * quarter), (-2.0, -2.0 + quarter), (5.9, 5.9 - 4.0 * quarter)] {
+            let q = quat_modulo_yaw(&yaw_quat(yaw), yaw, quarter);
+            let e = yaw_quat(expected);
+            let e = if e[0] < 0.0 { e.map(|v| -v) } else { e };
+            for i in 0..4 {
+                assert_relative_eq!(q[i], e[i], epsilon = 1e-9);
+            }
+            assert!(q[0] >= 0.0);
+        }
+        // A tilted body turns about its own axis: the tilt (where its z axis points) is kept.
+        let tilted = mat_to_quat(&mat_mul(&quat_to_mat(&yaw_quat(2.0)), &axis_angle_mat(&[1.0, 0.0, 0.0], 0.2)));
+        let reduced = quat_modulo_yaw(&tilted, 2.0, quarter);
+        let (a, b) = (quat_to_mat(&tilted), quat_to_mat(&reduced));
+        for i in [2, 5, 8] {
+            assert_relative_eq!(a[i], b[i], epsilon = 1e-9);
+        }
+        assert_eq!(quat_modulo_yaw(&yaw_quat(1.2), 1.2, 0.0), yaw_quat(1.2), "period 0: unchanged");
     }
 
     #[test]

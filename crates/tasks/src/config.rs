@@ -31,6 +31,13 @@ pub struct EnvConfig {
     /// position half of S~_n). Default 1: the paper's raw metres. Our extension: with 10 a 1 cm reach error
     /// is 0.1 network input units instead of 0.01, so the critic can resolve the Eq. 15-20 success boxes.
     pub difference_scale: f64,
+    /// Report the nut's orientation Q_n (Table 1) modulo a turn of this angle about the nut's own axis, rad:
+    /// the equivalent orientation whose yaw lies within half this angle of the world's (the pegs' yaw), with
+    /// w >= 0. Default 0: the true quaternion. Our extension for the square nut, whose ring and hole repeat
+    /// every quarter turn (pi/2): its yaw modulo a quarter turn, which the peg-in-hole needs, is then a
+    /// monotonic function of the quaternion's z part instead of one of four times its angle. The handle's
+    /// direction stays in P_nh and the orientation half of S~_n, which are unchanged.
+    pub nut_quaternion_symmetry: f64,
 }
 
 /// Door assembly pose, sampled per episode (world frame, offsets from the nominal pose in door.xml).
@@ -93,6 +100,7 @@ impl Default for EnvConfig {
             stack: StackPlacement::default(),
             nut: NutPlacement::default(),
             difference_scale: 1.0,
+            nut_quaternion_symmetry: 0.0,
         }
     }
 }
@@ -163,6 +171,7 @@ impl EnvConfig {
         check_range(self.nut.y_square, "env.nut.y_square")?;
         check_range(self.nut.y_round, "env.nut.y_round")?;
         check_range(self.nut.yaw, "env.nut.yaw")?;
-        check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")
+        check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")?;
+        check(self.nut_quaternion_symmetry.is_finite() && self.nut_quaternion_symmetry >= 0.0, "env.nut_quaternion_symmetry", "must be finite and >= 0")
     }
 }

@@ -107,7 +107,7 @@ impl TaskEnv {
         push(out, &joints.map(f64::sin));
         push(out, &self.sim.arm_qd());
         push(out, &self.sim.gripper_state());
-        Objects::observe(q, self.config.difference_scale, out);
+        Objects::observe(q, &self.config, out);
     }
 
     /// The observation of the current state.

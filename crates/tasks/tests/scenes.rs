@@ -234,6 +234,34 @@ fn difference_scale_multiplies_only_the_difference_fields() {
 }
 
 #[test]
+fn the_nut_quaternion_modulo_a_quarter_turn_changes_only_q_nut() {
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let l = TaskKind::NutSquare.obs_layout();
+    let q_nut = l.range("q_nut").unwrap();
+    let mut seen_reduced = false;
+    for seed in 0..12 {
+        let mut plain_env = TaskEnv::new(TaskKind::NutSquare, EnvConfig::default()).unwrap();
+        plain_env.reset(seed);
+        let plain = plain_env.observation();
+        let mut env = TaskEnv::new(TaskKind::NutSquare, EnvConfig { nut_quaternion_symmetry: quarter, ..EnvConfig::default() }).unwrap();
+        env.reset(seed);
+        let reduced = env.observation();
+        for i in 0..plain.len() {
+            if !q_nut.contains(&i) {
+                assert_eq!(plain[i], reduced[i], "[{i}] must not change");
+            }
+        }
+        // The reported yaw is within an eighth turn: |z| <= sin(pi/8) with w >= 0 for a level nut.
+        let q = &reduced[q_nut.clone()];
+        assert!(q[0] >= 0.0 && f64::from(q[3]).abs() <= (std::f64::consts::PI / 8.0).sin() + 1e-4, "seed {seed}: {q:?}");
+        seen_reduced |= (plain[q_nut.start + 3] - q[3]).abs() > 1e-3;
+    }
+    assert!(seen_reduced, "some start yaw lies outside an eighth turn and is reduced");
+    let bad = EnvConfig { nut_quaternion_symmetry: -1.0, ..EnvConfig::default() };
+    assert!(bad.validate().unwrap_err().to_string().contains("env.nut_quaternion_symmetry"));
+}
+
+#[test]
 fn every_task_module_registers_a_scene_a_layout_and_a_chain_that_fit_each_other() {
     for task in TaskKind::ALL {
         let spec = task.spec();

@@ -184,12 +184,14 @@ impl ObjectHandles {
 }
 
 impl Objects {
-    /// Appends the object part of the observation (Table 1) of `q`, positional differences times `scale`.
-    pub(crate) fn observe(q: &Quantities, scale: f64, out: &mut Vec<f32>) {
+    /// Appends the object part of the observation (Table 1) of `q`, positional differences times
+    /// `config.difference_scale`, the nut's quaternion modulo `config.nut_quaternion_symmetry`.
+    pub(crate) fn observe(q: &Quantities, config: &EnvConfig, out: &mut Vec<f32>) {
+        let scale = config.difference_scale;
         match &q.objects {
             Objects::Door { .. } => door::observe(q, scale, out),
             Objects::Stack { .. } => stack::observe(q, scale, out),
-            Objects::Nut { .. } => nut::observe(q, scale, out),
+            Objects::Nut { .. } => nut::observe(q, scale, config.nut_quaternion_symmetry, out),
         }
     }
 

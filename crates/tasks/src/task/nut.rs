@@ -10,7 +10,7 @@ use crate::scripted::PutCheck;
 use crate::skills::{AlignSkill, AssembleSkill, LearnedSkill, ReachTarget, Skill};
 use mujoco_rs::prelude::*;
 use rand_chacha::ChaCha8Rng;
-use skillchain_sim::math::{mat_to_rpy, quat_to_mat};
+use skillchain_sim::math::{mat_to_rpy, quat_modulo_yaw, quat_to_mat};
 use skillchain_sim::{SimError, Simulation};
 use std::f64::consts::PI;
 
@@ -103,10 +103,11 @@ impl TaskScene for NutHandles {
 
 /// The object part of the observation (Table 1): S_n (position, quaternion), S~_n (position and
 /// orientation differences), P_nh, P~_nh, P_p, P~_p.
-pub(super) fn observe(q: &Quantities, scale: f64, out: &mut Vec<f32>) {
+/// The nut's quaternion is reported modulo a turn of `quat_symmetry` about its axis (0: as it is).
+pub(super) fn observe(q: &Quantities, scale: f64, quat_symmetry: f64, out: &mut Vec<f32>) {
     let Objects::Nut { nut, nut_rpy, handle_pos, peg_pos, .. } = &q.objects else { unreachable!("nut quantities") };
     push(out, &nut.pos);
-    push(out, &nut.quat);
+    push(out, &quat_modulo_yaw(&nut.quat, nut_rpy[2], quat_symmetry));
     push_difference(out, &q.ee.pos, &nut.pos, scale);
     push(out, &orientation_difference(&q.ee.rpy, nut_rpy));
     push(out, handle_pos);
