@@ -34,7 +34,7 @@ def tilt_deg(q):
 def shifted(obs, shift, scale=10.0):
     o = obs.copy()
     u = o[HANDLE][:2] - o[NUT][:2]
-    o[45:47] += shift * u / np.linalg.norm(u)
+    o[HANDLE.start:HANDLE.start + 2] += shift * u / np.linalg.norm(u)
     o[EE_HANDLE] = (o[EE] - o[HANDLE]) * scale
     return o
 
