@@ -13,9 +13,11 @@ mod common;
 
 /// A put variant: a label and what it changes in the run's put stage.
 type Variant = (&'static str, fn(&mut PutSkill));
-const VARIANTS: [Variant; 11] = [
+const VARIANTS: [Variant; 13] = [
     ("as configured", |_| {}),
     ("no retreat", |p| p.retreat_steps = 0),
+    ("retreat at action -0.25", |p| p.retreat_action = -0.25),
+    ("retreat on joint 2 at -0.25", |p| (p.retreat_joint, p.retreat_action) = (2, -0.25)),
     ("open 20 steps", |p| p.open_steps = 20),
     ("level in 5, then as configured", |p| p.level_steps = 5),
     ("level in 10, then as configured", |p| p.level_steps = 10),
