@@ -41,7 +41,8 @@ fn print_step(env: &TaskEnv, t: usize) {
     let d = common::mm([0, 1, 2].map(|i| block.pos[i] - base.pos[i]));
     let fingers = env.sim().gripper_state().map(|v| (v * 1000.0).round());
     let ee = common::mm(env.quantities().ee.pos);
-    println!("    t {t}: A - B {d:?} B {:?} ee {ee:?} mm, fingers {fingers:?}, contacts {:?}", common::mm(base.pos), common::contact_names(env, "cube"));
+    let tilt_b = skillchain_tasks::reward_geometry::cube_tilt(&base.quat).to_degrees().round();
+    println!("    t {t}: A - B {d:?} B {:?} (tilted {tilt_b} deg) ee {ee:?} mm, fingers {fingers:?}, contacts {:?}", common::mm(base.pos), common::contact_names(env, "cube"));
 }
 
 fn main() {

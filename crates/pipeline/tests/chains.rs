@@ -13,7 +13,7 @@ use skillchain_tasks::{EnvConfig, TaskEnv, TaskKind};
 fn loose_reach(name: &str) -> StageConfig {
     StageConfig {
         name: name.into(),
-        skill: Skill::Learned(LearnedSkill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], along_handle: 0.0, k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false, k_distance: 0.0, k_tilt: 0.0, success_speed: None, k_held_xy: 0.0, success_held_xy: None })),
+        skill: Skill::Learned(LearnedSkill::Reach(ReachSkill { target: ReachTarget::Block, offset: [0.0; 3], along_handle: 0.0, k: [-1.0; 3], success_sq: [10.0; 3], require_grasp: false, k_distance: 0.0, k_tilt: 0.0, success_speed: None, k_held_xy: 0.0, success_held_xy: None, success_base_tilt: None })),
         gripper: GripperMode::Open,
         episodes: Some(1),
         continue_on_failure: false,

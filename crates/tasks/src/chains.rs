@@ -96,7 +96,7 @@ pub(crate) fn scripted(name: &str, skill: Skill, gripper: GripperMode) -> StageC
 }
 
 pub(crate) fn reach(target: ReachTarget, offset: [f64; 3], k: [f64; 3], success_sq: [f64; 3], require_grasp: bool) -> Skill {
-    Skill::Learned(LearnedSkill::Reach(ReachSkill { target, offset, along_handle: 0.0, k, success_sq, require_grasp, k_distance: 0.0, k_tilt: 0.0, success_speed: None, k_held_xy: 0.0, success_held_xy: None }))
+    Skill::Learned(LearnedSkill::Reach(ReachSkill { target, offset, along_handle: 0.0, k, success_sq, require_grasp, k_distance: 0.0, k_tilt: 0.0, success_speed: None, k_held_xy: 0.0, success_held_xy: None, success_base_tilt: None }))
 }
 
 pub(crate) fn grasp() -> Skill {

@@ -2,7 +2,7 @@
 //! (Eq. 12-20), with our optional shaping terms. Every weight, target and threshold is a config value whose
 //! default is the paper's; the doc comment of each names its equation.
 use crate::quantities::{Objects, Quantities};
-use crate::reward_geometry::{add, below, distance, held_xy, sq_errors, weighted};
+use crate::reward_geometry::{add, base_tilt, below, distance, held_xy, sq_errors, weighted};
 pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
@@ -81,6 +81,12 @@ pub struct ReachSkill {
     /// site only): stricter than the paper's criterion, for a put that only opens the gripper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub success_held_xy: Option<f64>,
+    /// Success also requires the base block (cube B) to rest on a face: the angle between the vertical and
+    /// whichever of its axes is nearest it below this, rad (our extension; default none = Eq. 16, which does
+    /// not look at cube B). A reach-over that has propped cube B on an edge hands over a base that drops
+    /// back as the put opens the gripper and throws cube A off it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_base_tilt: Option<f64>,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -260,7 +266,7 @@ impl LearnedSkill {
                 thr("success_sq", &s.success_sq)?;
                 thr("success_speed", &s.success_speed.into_iter().collect::<Vec<_>>())?;
                 cost("k_held_xy", &[s.k_held_xy])?;
-                thr("success_held_xy", &s.success_held_xy.into_iter().collect::<Vec<_>>())?;
+                thr("success_held_xy/success_base_tilt", &[s.success_held_xy, s.success_base_tilt].iter().flatten().copied().collect::<Vec<_>>())?;
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")?;
                 ok(s.along_handle.is_finite(), "along_handle", "must be finite")?;
                 ok(s.along_handle == 0.0 || s.target == ReachTarget::NutHandle, "along_handle", "applies to the nut-handle target only")
@@ -355,9 +361,13 @@ impl LearnedSkill {
                     let d = held_xy(q)?;
                     (s.k_held_xy * d, s.success_held_xy.is_none_or(|max| d < max))
                 };
+                let base_ok = match s.success_base_tilt {
+                    None => true,
+                    Some(max) => base_tilt(q)? < max,
+                };
                 let reward = weighted(&s.k, &e2) + linear + tilt;
                 let reward = if s.k_held_xy != 0.0 { reward + held_cost } else { reward };
-                Some((reward, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still && held_ok))
+                Some((reward, below(&e2, &s.success_sq) && (!s.require_grasp || q.grasping) && still && held_ok && base_ok))
             }
             LearnedSkill::Turn(s) => {
                 let Objects::Door { hinge, latch, .. } = q.objects else { return None };

@@ -44,6 +44,22 @@ pub(crate) fn held_xy(q: &Quantities) -> Option<f64> {
     Some((object.pos[0] - target[0]).hypot(object.pos[1] - target[1]))
 }
 
+/// How far the base block (cube B) is from resting on a face: the angle between the vertical and whichever
+/// of its axes is nearest it, rad (0 on any face, π/4 balanced on an edge); `None` outside the stack scene.
+pub(crate) fn base_tilt(q: &Quantities) -> Option<f64> {
+    let Objects::Stack { base, .. } = &q.objects else { return None };
+    Some(cube_tilt(&base.quat))
+}
+
+/// The angle between world z and the body axis of a cube (quaternion w, x, y, z) nearest to it, rad: the
+/// cube's tilt modulo its quarter-turn symmetry.
+pub fn cube_tilt(quat: &[f64; 4]) -> f64 {
+    let [w, x, y, z] = *quat;
+    // The world-z row of the rotation matrix: each body axis's vertical component.
+    let row = [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)];
+    row.iter().fold(0.0_f64, |m, c| m.max(c.abs())).min(1.0).acos()
+}
+
 /// Energy term r_e = w * sum |F_i| over the 8 actuator forces (Eq. 9, w = -0.00003).
 pub fn energy_reward(weight: f64, q: &Quantities) -> f64 {
     weight * q.actuator_force_abs_sum

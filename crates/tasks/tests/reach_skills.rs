@@ -118,6 +118,41 @@ fn reach_over_held_cube_cost_and_criterion_measure_cube_a_against_cube_b() {
 }
 
 #[test]
+fn a_reach_over_with_a_base_tilt_bound_needs_cube_b_resting_on_a_face() {
+    let mut s = skill(TaskKind::Stack, "reach-over");
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
+        r.success_base_tilt = Some(0.1);
+    }
+    // Cube B turned by `angle` about its x axis; the grip site 5 cm over it, cube A held: Eq. 16 holds.
+    let q = |angle: f64| Quantities {
+        ee: ee([0.10, 0.00, 0.875], [0.0; 3]),
+        objects: Objects::Stack {
+            block: Pose { pos: [0.10, 0.00, 0.875], quat: [1.0, 0.0, 0.0, 0.0] },
+            base: Pose { pos: [0.10, 0.00, 0.825], quat: [(angle / 2.0).cos(), (angle / 2.0).sin(), 0.0, 0.0] },
+        },
+        scene: Default::default(),
+        grasping: true,
+        actuator_force_abs_sum: 0.0,
+    };
+    assert!(evaluate(&s, &q(0.0)).unwrap().1, "flat");
+    assert!(evaluate(&s, &q(0.09)).unwrap().1, "0.09 rad, inside the bound");
+    assert!(!evaluate(&s, &q(0.7)).unwrap().1, "propped on an edge (40 deg)");
+    assert!(evaluate(&s, &q(PI / 2.0 + 0.05)).unwrap().1, "resting on another face, 0.05 rad off it");
+    assert!(!evaluate(&s, &q(PI / 2.0 - 0.2)).unwrap().1, "0.2 rad short of another face");
+    assert_relative_eq!(skillchain_tasks::reward_geometry::cube_tilt(&[(0.35f64).cos(), (0.35f64).sin(), 0.0, 0.0]), 0.7, epsilon = 1e-12);
+    // The door has no base block.
+    let mut door = skill(TaskKind::Door, "reach");
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut door {
+        r.success_base_tilt = Some(0.1);
+    }
+    assert!(evaluate(&door, &door_q([0.0; 3], [0.0; 3], 0.0, 0.0)).is_none());
+    if let Skill::Learned(LearnedSkill::Reach(r)) = &mut s {
+        r.success_base_tilt = Some(-1.0);
+    }
+    assert!(s.validate().unwrap_err().contains("success_base_tilt"));
+}
+
+#[test]
 fn a_reach_along_the_handle_targets_a_point_past_the_handle_site_on_the_line_from_the_nut_centre() {
     let mut s = skill(TaskKind::NutSquare, "reach-handle");
     let Skill::Learned(LearnedSkill::Reach(r)) = &mut s else { panic!("reach-handle is a learned reach") };
