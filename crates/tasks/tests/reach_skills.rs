@@ -2,7 +2,7 @@
 mod common;
 
 use approx::assert_relative_eq;
-use common::{door_q, ee, nut_q, skill};
+use common::{door_q, ee, nut_q, skill, stack_q};
 use skillchain_tasks::quantities::{EndEffector, Objects, Pose, Quantities};
 use skillchain_tasks::skills::{evaluate, LearnedSkill, Skill};
 use skillchain_tasks::TaskKind;
@@ -82,17 +82,22 @@ fn a_reach_with_a_speed_bound_succeeds_only_with_the_hand_nearly_at_rest() {
     assert!(s.validate().unwrap_err().contains("success_speed"));
 }
 
+/// Cube A held at `block`, the grip site exactly 5 cm over cube B's centre (Eq. 16's box holds), cube B
+/// turned by `base_quat`.
+fn held_over_b(block: [f64; 3], base_quat: [f64; 4]) -> Quantities {
+    let mut q = stack_q(block, [0.10, 0.00, 0.825]);
+    q.ee = ee([0.10, 0.00, 0.875], [0.0; 3]);
+    q.grasping = true;
+    if let Objects::Stack { base, .. } = &mut q.objects {
+        base.quat = base_quat;
+    }
+    q
+}
+
 #[test]
 fn reach_over_held_cube_cost_and_criterion_measure_cube_a_against_cube_b() {
     let mut s = skill(TaskKind::Stack, "reach-over");
-    let over_b = |block: [f64; 3]| Quantities {
-        // The grip site exactly 5 cm over cube B's centre: Eq. 16's box holds.
-        ee: ee([0.10, 0.00, 0.875], [0.0; 3]),
-        objects: Objects::Stack { block: Pose { pos: block, quat: [1.0, 0.0, 0.0, 0.0] }, base: Pose { pos: [0.10, 0.00, 0.825], quat: [1.0, 0.0, 0.0, 0.0] } },
-        scene: Default::default(),
-        grasping: true,
-        actuator_force_abs_sum: 0.0,
-    };
+    let over_b = |block: [f64; 3]| held_over_b(block, [1.0, 0.0, 0.0, 0.0]);
     // Cube A held 1.5 cm off the grip site in x and 2 cm in y: 2.5 cm from cube B's axis.
     let q = over_b([0.115, 0.02, 0.875]);
     let (paper_r, paper_ok) = evaluate(&s, &q).unwrap();
@@ -124,16 +129,7 @@ fn a_reach_over_with_a_base_tilt_bound_needs_cube_b_resting_on_a_face() {
         r.success_base_tilt = Some(0.1);
     }
     // Cube B turned by `angle` about its x axis; the grip site 5 cm over it, cube A held: Eq. 16 holds.
-    let q = |angle: f64| Quantities {
-        ee: ee([0.10, 0.00, 0.875], [0.0; 3]),
-        objects: Objects::Stack {
-            block: Pose { pos: [0.10, 0.00, 0.875], quat: [1.0, 0.0, 0.0, 0.0] },
-            base: Pose { pos: [0.10, 0.00, 0.825], quat: [(angle / 2.0).cos(), (angle / 2.0).sin(), 0.0, 0.0] },
-        },
-        scene: Default::default(),
-        grasping: true,
-        actuator_force_abs_sum: 0.0,
-    };
+    let q = |angle: f64| held_over_b([0.10, 0.00, 0.875], [(angle / 2.0).cos(), (angle / 2.0).sin(), 0.0, 0.0]);
     assert!(evaluate(&s, &q(0.0)).unwrap().1, "flat");
     assert!(evaluate(&s, &q(0.09)).unwrap().1, "0.09 rad, inside the bound");
     assert!(!evaluate(&s, &q(0.7)).unwrap().1, "propped on an edge (40 deg)");
