@@ -18,13 +18,14 @@ pub const ROBOT_FILES: &[MjcfFile] = &[
 pub const ROBOT_ONLY_SCENE: MjcfFile =
     ("robot_only.xml", "<mujoco><include file=\"common.xml\"/><include file=\"panda.xml\"/></mujoco>");
 
-/// Compiles `scene_file`, which must be one of `files` or [`ROBOT_FILES`]/[`ROBOT_ONLY_SCENE`].
+/// Compiles `scene_file`, which must be one of `files` or [`ROBOT_FILES`]/[`ROBOT_ONLY_SCENE`]. The files
+/// are (name, contents) pairs; they need not be embedded (a task may write its configured values into one).
 ///
 /// # Errors
 /// [`SimError::Compile`] when the file is unknown or MuJoCo rejects it.
-pub fn compile_scene(scene_file: &str, files: &[MjcfFile]) -> Result<MjModel, SimError> {
+pub fn compile_scene(scene_file: &str, files: &[(&str, &str)]) -> Result<MjModel, SimError> {
     let compile_err = |message: String| SimError::Compile { scene: scene_file.to_string(), message };
-    let all: Vec<MjcfFile> = ROBOT_FILES.iter().chain(files).copied().chain([ROBOT_ONLY_SCENE]).collect();
+    let all: Vec<(&str, &str)> = ROBOT_FILES.iter().chain(files).copied().chain([ROBOT_ONLY_SCENE]).collect();
     if !all.iter().any(|(name, _)| *name == scene_file) {
         return Err(compile_err("not an embedded scene file".into()));
     }
@@ -40,7 +41,7 @@ pub fn compile_scene(scene_file: &str, files: &[MjcfFile]) -> Result<MjModel, Si
 ///
 /// # Errors
 /// [`SimError::Compile`] or [`SimError::Io`].
-pub fn export_scene(scene_file: &str, files: &[MjcfFile], out: &std::path::Path) -> Result<(), SimError> {
+pub fn export_scene(scene_file: &str, files: &[(&str, &str)], out: &std::path::Path) -> Result<(), SimError> {
     let model = compile_scene(scene_file, files)?;
     let io_err = |source| SimError::Io { path: out.display().to_string(), source };
     let tmp = out.with_extension("xml.tmp");

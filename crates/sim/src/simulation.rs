@@ -1,6 +1,6 @@
 //! One MuJoCo scene with the Panda and its torque controller: step at control rate, query task quantities,
 //! snapshot and restore.
-use crate::assets::{compile_scene, MjcfFile};
+use crate::assets::compile_scene;
 use crate::controller::{ControllerConfig, JointImpedance, TorqueController};
 use crate::error::SimError;
 use crate::panda::{lookup, PandaHandles, ARM_DOF};
@@ -28,7 +28,7 @@ impl Simulation {
     /// [`SimError::Compile`] or [`SimError::MissingName`].
     pub fn new(
         scene_file: &str,
-        files: &[MjcfFile],
+        files: &[(&str, &str)],
         controller: ControllerConfig,
         substeps: usize,
     ) -> Result<Self, SimError> {

@@ -25,7 +25,7 @@ pub struct EnvConfig {
     pub door: DoorPlacement,
     /// Cube placement.
     pub stack: StackPlacement,
-    /// Nut placement.
+    /// Nut placement and material.
     pub nut: NutPlacement,
     /// Factor on every positional-difference field of the observation (the P~ terms of Table 1, and the
     /// position half of S~_n). Default 1: the paper's raw metres. Our extension: with 10 a 1 cm reach error
@@ -72,7 +72,7 @@ pub struct StackPlacement {
     pub table_z: f64,
 }
 
-/// Nut placement (robosuite NutAssembly ranges).
+/// Nut placement (robosuite NutAssembly ranges) and the nut's material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NutPlacement {
@@ -86,6 +86,13 @@ pub struct NutPlacement {
     pub yaw: Range,
     /// Table-top height, m (default 0.82).
     pub table_z: f64,
+    /// Density of every collision box of the nut, kg/m^3: it sets the nut's mass and inertia. Default 300
+    /// (a square nut of 47.4 g, a round one of 58.2 g); robosuite's nuts have 100 (15.8 and 19.4 g).
+    pub density: f64,
+    /// Sliding, torsional and rolling friction of the nut's boxes (MuJoCo's three `friction` values; the
+    /// pair's is the larger of the two geoms', per value). Default [0.95, 0.02, 0.0001]; robosuite's nuts
+    /// have [0.95, 0.3, 0.1], under which a held nut resists turning in the fingers.
+    pub friction: [f64; 3],
 }
 
 impl Default for EnvConfig {
@@ -124,7 +131,15 @@ impl Default for StackPlacement {
 
 impl Default for NutPlacement {
     fn default() -> Self {
-        Self { x: [-0.115, -0.11], y_square: [0.11, 0.225], y_round: [-0.225, -0.11], yaw: [0.0, 2.0 * PI], table_z: 0.82 }
+        Self {
+            x: [-0.115, -0.11],
+            y_square: [0.11, 0.225],
+            y_round: [-0.225, -0.11],
+            yaw: [0.0, 2.0 * PI],
+            table_z: 0.82,
+            density: 300.0,
+            friction: [0.95, 0.02, 0.0001],
+        }
     }
 }
 
@@ -172,6 +187,8 @@ impl EnvConfig {
         check_range(self.nut.y_round, "env.nut.y_round")?;
         check_range(self.nut.yaw, "env.nut.yaw")?;
         check(self.difference_scale.is_finite() && self.difference_scale > 0.0, "env.difference_scale", "must be finite and > 0")?;
+        check(self.nut.density.is_finite() && self.nut.density > 0.0, "env.nut.density", "must be finite and > 0")?;
+        check(self.nut.friction.iter().all(|f| f.is_finite() && *f >= 0.0), "env.nut.friction", "every value must be finite and >= 0")?;
         check(self.nut_quaternion_symmetry.is_finite() && self.nut_quaternion_symmetry >= 0.0, "env.nut_quaternion_symmetry", "must be finite and >= 0")
     }
 }

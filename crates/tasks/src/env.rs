@@ -3,7 +3,7 @@
 use crate::config::EnvConfig;
 use crate::observation::push;
 use crate::quantities::{self, Objects, Quantities};
-use crate::task::{FreeBody, ObjectHandles, TaskKind, TASK_FILES};
+use crate::task::{scene_files, FreeBody, ObjectHandles, TaskKind};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -23,7 +23,9 @@ impl TaskEnv {
     /// # Errors
     /// Scene compilation or missing names.
     pub fn new(task: TaskKind, config: EnvConfig) -> Result<Self, SimError> {
-        let sim = Simulation::new(task.scene_file(), TASK_FILES, config.controller.clone(), config.substeps)?;
+        let files = scene_files(&config.nut);
+        let files: Vec<(&str, &str)> = files.iter().map(|(name, text)| (*name, text.as_ref())).collect();
+        let sim = Simulation::new(task.scene_file(), &files, config.controller.clone(), config.substeps)?;
         let objects = ObjectHandles::resolve(task, sim.model())?;
         Ok(Self { task, config, sim, objects })
     }

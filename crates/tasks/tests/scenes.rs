@@ -137,8 +137,17 @@ fn handle_turned_below_the_unlock_angle_keeps_the_door_shut() {
     let _ = h;
 }
 
-fn nut_rest(task: TaskKind, offset_x: f64) -> ([f64; 3], [f64; 3]) {
-    let mut env = env(task);
+/// The default nut and robosuite's (100 kg/m^3, friction 0.95 / 0.3 / 0.1).
+fn nut_materials() -> [EnvConfig; 2] {
+    let mut robosuite = EnvConfig::default();
+    robosuite.nut.density = 100.0;
+    robosuite.nut.friction = [0.95, 0.3, 0.1];
+    [EnvConfig::default(), robosuite]
+}
+
+fn nut_rest(task: TaskKind, offset_x: f64, config: &EnvConfig) -> ([f64; 3], [f64; 3]) {
+    let mut env = TaskEnv::new(task, config.clone()).unwrap();
+    env.reset(7);
     let ObjectHandles::Nut(h) = env.objects().clone() else { panic!() };
     let start = [h.peg_pos[0] + offset_x, h.peg_pos[1], 0.97];
     env.set_free_pose(&h.nut, start, 0.3);
@@ -152,22 +161,22 @@ fn nut_rest(task: TaskKind, offset_x: f64) -> ([f64; 3], [f64; 3]) {
 
 #[test]
 fn nuts_dropped_over_their_peg_slide_down_and_seat() {
-    for task in [TaskKind::NutSquare, TaskKind::NutRound] {
-        let (nut, peg) = nut_rest(task, 0.0);
+    for (task, config) in [TaskKind::NutSquare, TaskKind::NutRound].into_iter().flat_map(|t| nut_materials().map(|c| (t, c))) {
+        let (nut, peg) = nut_rest(task, 0.0, &config);
         let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
-        let table = EnvConfig::default().nut.table_z;
-        assert!(xy < 0.012, "{task}: nut {xy} m off the peg axis");
-        assert!(nut[2] < table + 0.015, "{task}: nut stuck at z = {}", nut[2]);
+        let table = config.nut.table_z;
+        assert!(xy < 0.012, "{task} ({} kg/m^3): nut {xy} m off the peg axis", config.nut.density);
+        assert!(nut[2] < table + 0.015, "{task} ({} kg/m^3): nut stuck at z = {}", config.nut.density, nut[2]);
     }
 }
 
 #[test]
 fn nuts_dropped_beside_their_peg_do_not_seat() {
-    for task in [TaskKind::NutSquare, TaskKind::NutRound] {
-        let (nut, peg) = nut_rest(task, 0.06);
+    for (task, config) in [TaskKind::NutSquare, TaskKind::NutRound].into_iter().flat_map(|t| nut_materials().map(|c| (t, c))) {
+        let (nut, peg) = nut_rest(task, 0.06, &config);
         let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
-        let seated = xy < 0.012 && nut[2] < EnvConfig::default().nut.table_z + 0.015;
-        assert!(!seated, "{task}: nut seated from an off-peg drop ({nut:?})");
+        let seated = xy < 0.012 && nut[2] < config.nut.table_z + 0.015;
+        assert!(!seated, "{task} ({} kg/m^3): nut seated from an off-peg drop ({nut:?})", config.nut.density);
     }
 }
 
@@ -276,5 +285,39 @@ fn every_task_module_registers_a_scene_a_layout_and_a_chain_that_fit_each_other(
         let point = q.objects.grasp_point();
         assert!(point.iter().all(|v| v.is_finite()), "{task}");
         assert_eq!(q.objects.placed_object().is_some(), task != TaskKind::Door, "{task}");
+    }
+}
+
+/// `env.nut.density` and `env.nut.friction` reach the compiled nut: robosuite's 100 kg/m^3 gives its masses
+/// (15.807 and 19.407 g), a third of the default's, and every nut box carries the configured friction;
+/// the default material compiles the embedded files unchanged.
+#[test]
+fn the_nut_material_from_config_sets_the_nut_mass_and_friction() {
+    let defaults = skillchain_tasks::task::scene_files(&EnvConfig::default().nut);
+    assert!(defaults.iter().zip(skillchain_tasks::task::TASK_FILES).all(|((n, t), (en, et))| n == en && t == et));
+    for (task, robosuite_mass) in [(TaskKind::NutSquare, 0.015807), (TaskKind::NutRound, 0.019407)] {
+        let mut config = EnvConfig::default();
+        config.nut.density = 100.0;
+        config.nut.friction = [0.95, 0.3, 0.1];
+        let light = TaskEnv::new(task, config).unwrap();
+        let heavy = TaskEnv::new(task, EnvConfig::default()).unwrap();
+        let ObjectHandles::Nut(h) = light.objects().clone() else { panic!() };
+        let mass = |env: &TaskEnv| env.sim().model().body_mass()[h.nut.body];
+        assert!((mass(&light) - robosuite_mass).abs() < 2e-5, "{task}: {} kg", mass(&light));
+        assert!((mass(&heavy) - 3.0 * mass(&light)).abs() < 1e-9, "{task}");
+        for &g in &h.nut.geoms {
+            assert_eq!(light.sim().model().geom_friction()[g], [0.95, 0.3, 0.1], "{task} geom {g}");
+            assert_eq!(heavy.sim().model().geom_friction()[g], [0.95, 0.02, 0.0001], "{task} geom {g}");
+        }
+    }
+}
+
+#[test]
+fn a_nut_material_out_of_range_is_rejected_naming_its_key() {
+    for (density, friction, key) in [(0.0, [0.95, 0.3, 0.1], "env.nut.density"), (100.0, [0.95, f64::NAN, 0.1], "env.nut.friction"), (100.0, [-1.0, 0.3, 0.1], "env.nut.friction")] {
+        let mut config = EnvConfig::default();
+        config.nut.density = density;
+        config.nut.friction = friction;
+        assert_eq!(config.validate().unwrap_err().key, key);
     }
 }

@@ -19,7 +19,7 @@ pub use scene::{FreeBody, TableTop};
 pub use stack::StackHandles;
 
 use crate::chains::StageConfig;
-use crate::config::EnvConfig;
+use crate::config::{EnvConfig, NutPlacement};
 use crate::observation::ObsLayout;
 use crate::quantities::{EndEffector, Objects, Pose, Quantities, SceneFacts};
 use mujoco_rs::prelude::MjModel;
@@ -27,6 +27,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use skillchain_sim::assets::MjcfFile;
 use skillchain_sim::{SimError, Simulation};
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -121,7 +122,8 @@ impl FromStr for TaskKind {
 }
 
 /// The MJCF files the scenes are compiled from: the shared pegs and every task's scene (each `<include>`s
-/// the robot files of the sim crate).
+/// the robot files of the sim crate). `pegs.xml` holds the nut's material as its defaults
+/// ([`NUT_MATERIAL`]); [`scene_files`] writes the configured one in.
 pub const TASK_FILES: &[MjcfFile] = &[
     ("pegs.xml", include_str!("../../../../assets/mjcf/pegs.xml")),
     door::SPEC.scene,
@@ -129,6 +131,23 @@ pub const TASK_FILES: &[MjcfFile] = &[
     nut::SQUARE.scene,
     nut::ROUND.scene,
 ];
+
+/// The nut class's material attributes exactly as `pegs.xml` writes them (the defaults of `env.nut`).
+pub const NUT_MATERIAL: &str = r#"density="300" friction="0.95 0.02 0.0001""#;
+
+/// [`TASK_FILES`] with the nut's `density` and `friction` from `nut` in `pegs.xml`'s nut class. With the
+/// default material the files are the embedded ones, byte for byte.
+pub fn scene_files(nut: &NutPlacement) -> Vec<(&'static str, Cow<'static, str>)> {
+    let [slide, torsion, roll] = nut.friction;
+    let material = format!(r#"density="{}" friction="{slide} {torsion} {roll}""#, nut.density);
+    TASK_FILES
+        .iter()
+        .map(|&(name, text)| match name {
+            "pegs.xml" if material != NUT_MATERIAL => (name, Cow::Owned(text.replacen(NUT_MATERIAL, &material, 1))),
+            _ => (name, Cow::Borrowed(text)),
+        })
+        .collect()
+}
 
 /// What a task's scene does with its handles: reset, read, and the rules that depend on its objects.
 pub trait TaskScene {
