@@ -2,7 +2,10 @@
 
 * overhead: the Rust env's own stepping rate (`_native.Env.bench_steps`, no Python in the loop) over the
   rate of `env.step` called from Python, on the same env with the same action (resets at episode ends);
-* vector scaling: `VectorEnv(num_envs=2)` env steps/s over `VectorEnv(num_envs=1)`;
+* vector scaling: `VectorEnv(num_envs=2)` env steps/s over `VectorEnv(num_envs=1)` (whose one env does
+  other work: its trajectory is sub-env 0's alone), and over the same work done serially: two single envs
+  seeded as the vector env seeds its sub-envs, stepped in turn from Python with the same actions and the
+  same next-step autoreset;
 * robosuite's Gymnasium wrapper on the same task, when robosuite is importable (its own Python env).
 
 Repetitions alternate the measured variants so that drift of the host hits them alike; the medians are
@@ -41,13 +44,30 @@ def rust_rate(env, action, steps):
     return steps / env.unwrapped._env.bench_steps(steps, list(map(float, action)))
 
 
-def vector_rate(vec, steps, rng):
+def vector_rate(vec, actions):
     vec.reset(seed=0)
-    actions = rng.uniform(-1, 1, (steps, vec.num_envs, 8)).astype(np.float32)
     t = time.perf_counter()
     for a in actions:
         vec.step(a)
-    return steps * vec.num_envs / (time.perf_counter() - t)
+    return actions.shape[0] * vec.num_envs / (time.perf_counter() - t)
+
+
+def serial_rate(envs, actions):
+    """The vector env's work without its threads: env i reset with seed i, stepped with actions[:, i],
+    reset instead of stepped on the call after its episode ended (Gymnasium's next-step autoreset)."""
+    for i, env in enumerate(envs):
+        env.reset(seed=i)
+    done = [False] * len(envs)
+    t = time.perf_counter()
+    for a in actions:
+        for i, env in enumerate(envs):
+            if done[i]:
+                env.reset()
+                done[i] = False
+            else:
+                _, _, terminated, truncated, _ = env.step(a[i])
+                done[i] = terminated or truncated
+    return actions.shape[0] * len(envs) / (time.perf_counter() - t)
 
 
 def robosuite_rate(task, steps):
@@ -81,12 +101,15 @@ def main():
         env = skillchain.make(task, stage=stage)
         vec1 = skillchain.VectorEnv(task, stage, num_envs=1)
         vec2 = skillchain.VectorEnv(task, stage, num_envs=2)
-        runs = {"rust": [], "python": [], "vector1": [], "vector2": []}
+        pair = [skillchain.make(task, stage=stage), skillchain.make(task, stage=stage)]
+        runs = {"rust": [], "python": [], "vector1": [], "vector2": [], "serial2": []}
         for _ in range(args.repeats):
             runs["rust"].append(rust_rate(env, action, args.steps))
             runs["python"].append(python_rate(env, action, args.steps))
-            runs["vector1"].append(vector_rate(vec1, args.steps, rng))
-            runs["vector2"].append(vector_rate(vec2, args.steps // 2, rng))
+            runs["vector1"].append(vector_rate(vec1, rng.uniform(-1, 1, (args.steps, 1, 8)).astype(np.float32)))
+            actions = rng.uniform(-1, 1, (args.steps // 2, 2, 8)).astype(np.float32)
+            runs["vector2"].append(vector_rate(vec2, actions))
+            runs["serial2"].append(serial_rate(pair, actions))
         med = {k: statistics.median(v) for k, v in runs.items()}
         robo = robosuite_rate(task, args.robosuite_steps)
         row = {
@@ -95,6 +118,8 @@ def main():
             "python_overhead": round(med["rust"] / med["python"] - 1.0, 4),
             "vector1_steps_per_s": round(med["vector1"], 1), "vector2_steps_per_s": round(med["vector2"], 1),
             "vector2_over_vector1": round(med["vector2"] / med["vector1"], 3),
+            "serial2_steps_per_s": round(med["serial2"], 1),
+            "vector2_over_serial2": round(med["vector2"] / med["serial2"], 3),
             "robosuite_gym_steps_per_s": None if robo is None else round(robo, 1),
             "python_over_robosuite": None if robo is None else round(med["python"] / robo, 2),
         }
