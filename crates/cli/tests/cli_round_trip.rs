@@ -192,6 +192,22 @@ fn export_xml_writes_a_self_contained_scene() {
 }
 
 #[test]
+fn export_xml_writes_the_configured_nut_material() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("nut.toml");
+    std::fs::write(&config, "[env.nut]\ndensity = 100.0\nfriction = [0.95, 0.3, 0.1]\n").unwrap();
+    let (light, heavy) = (tmp.path().join("light.xml"), tmp.path().join("heavy.xml"));
+    let (ok, _, stderr) = run(&["export-xml", "nut-square", "--config", &config.to_string_lossy(), "--out", &light.to_string_lossy()]);
+    assert!(ok, "{stderr}");
+    let (ok, _, stderr) = run(&["export-xml", "nut-square", "--out", &heavy.to_string_lossy()]);
+    assert!(ok, "{stderr}");
+    let (light, heavy) = (std::fs::read_to_string(light).unwrap(), std::fs::read_to_string(heavy).unwrap());
+    // MuJoCo's writer leaves out values equal to its defaults (the rolling friction 0.0001).
+    assert!(light.contains(r#"friction="0.95 0.3 0.1""#) && light.contains(r#"density="100""#), "{light}");
+    assert!(heavy.contains(r#"friction="0.95 0.02""#) && heavy.contains(r#"density="300""#), "{heavy}");
+}
+
+#[test]
 fn selection_ships_the_best_deterministic_actor_and_keeps_the_last() {
     let tmp = tempfile::tempdir().unwrap();
     // A success box every state is in, with full-length episodes so that updates run: the first
