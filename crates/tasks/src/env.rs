@@ -3,7 +3,7 @@
 use crate::config::EnvConfig;
 use crate::observation::push;
 use crate::quantities::{self, Objects, Quantities};
-use crate::task::{scene_files, FreeBody, ObjectHandles, TaskKind};
+use crate::task::{with_scene_files, FreeBody, ObjectHandles, TaskKind};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -23,9 +23,7 @@ impl TaskEnv {
     /// # Errors
     /// Scene compilation or missing names.
     pub fn new(task: TaskKind, config: EnvConfig) -> Result<Self, SimError> {
-        let files = scene_files(&config.nut);
-        let files: Vec<(&str, &str)> = files.iter().map(|(name, text)| (*name, text.as_ref())).collect();
-        let sim = Simulation::new(task.scene_file(), &files, config.controller.clone(), config.substeps)?;
+        let sim = with_scene_files(&config.nut, |files| Simulation::new(task.scene_file(), files, config.controller.clone(), config.substeps))?;
         let objects = ObjectHandles::resolve(task, sim.model())?;
         Ok(Self { task, config, sim, objects })
     }

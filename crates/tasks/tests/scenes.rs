@@ -137,12 +137,17 @@ fn handle_turned_below_the_unlock_angle_keeps_the_door_shut() {
     let _ = h;
 }
 
-/// The default nut and robosuite's (100 kg/m^3, friction 0.95 / 0.3 / 0.1).
-fn nut_materials() -> [EnvConfig; 2] {
-    let mut robosuite = EnvConfig::default();
-    robosuite.nut.density = 100.0;
-    robosuite.nut.friction = [0.95, 0.3, 0.1];
-    [EnvConfig::default(), robosuite]
+/// robosuite's nut material (100 kg/m^3, friction 0.95 / 0.3 / 0.1).
+fn robosuite_nut() -> EnvConfig {
+    let mut config = EnvConfig::default();
+    config.nut.density = 100.0;
+    config.nut.friction = [0.95, 0.3, 0.1];
+    config
+}
+
+/// Both nut tasks, each with the default material and robosuite's.
+fn nut_scenes() -> impl Iterator<Item = (TaskKind, EnvConfig)> {
+    [TaskKind::NutSquare, TaskKind::NutRound].into_iter().flat_map(|t| [(t, EnvConfig::default()), (t, robosuite_nut())])
 }
 
 fn nut_rest(task: TaskKind, offset_x: f64, config: &EnvConfig) -> ([f64; 3], [f64; 3]) {
@@ -161,7 +166,7 @@ fn nut_rest(task: TaskKind, offset_x: f64, config: &EnvConfig) -> ([f64; 3], [f6
 
 #[test]
 fn nuts_dropped_over_their_peg_slide_down_and_seat() {
-    for (task, config) in [TaskKind::NutSquare, TaskKind::NutRound].into_iter().flat_map(|t| nut_materials().map(|c| (t, c))) {
+    for (task, config) in nut_scenes() {
         let (nut, peg) = nut_rest(task, 0.0, &config);
         let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
         let table = config.nut.table_z;
@@ -172,7 +177,7 @@ fn nuts_dropped_over_their_peg_slide_down_and_seat() {
 
 #[test]
 fn nuts_dropped_beside_their_peg_do_not_seat() {
-    for (task, config) in [TaskKind::NutSquare, TaskKind::NutRound].into_iter().flat_map(|t| nut_materials().map(|c| (t, c))) {
+    for (task, config) in nut_scenes() {
         let (nut, peg) = nut_rest(task, 0.06, &config);
         let xy = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
         let seated = xy < 0.012 && nut[2] < config.nut.table_z + 0.015;
@@ -296,10 +301,7 @@ fn the_nut_material_from_config_sets_the_nut_mass_and_friction() {
     let defaults = skillchain_tasks::task::scene_files(&EnvConfig::default().nut);
     assert!(defaults.iter().zip(skillchain_tasks::task::TASK_FILES).all(|((n, t), (en, et))| n == en && t == et));
     for (task, robosuite_mass) in [(TaskKind::NutSquare, 0.015807), (TaskKind::NutRound, 0.019407)] {
-        let mut config = EnvConfig::default();
-        config.nut.density = 100.0;
-        config.nut.friction = [0.95, 0.3, 0.1];
-        let light = TaskEnv::new(task, config).unwrap();
+        let light = TaskEnv::new(task, robosuite_nut()).unwrap();
         let heavy = TaskEnv::new(task, EnvConfig::default()).unwrap();
         let ObjectHandles::Nut(h) = light.objects().clone() else { panic!() };
         let mass = |env: &TaskEnv| env.sim().model().body_mass()[h.nut.body];

@@ -3,7 +3,7 @@ use crate::commands::common::{load_recipe, resolve_config};
 use anyhow::Context;
 use clap::Args;
 use skillchain_sim::assets::export_scene;
-use skillchain_tasks::task::scene_files;
+use skillchain_tasks::task::with_scene_files;
 use skillchain_tasks::TaskKind;
 use std::path::PathBuf;
 
@@ -30,9 +30,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         Some(name) => load_recipe(args.task, name)?.base,
         None => resolve_config(args.config.as_deref(), None)?,
     };
-    let files = scene_files(&cfg.env.nut);
-    let files: Vec<(&str, &str)> = files.iter().map(|(name, text)| (*name, text.as_ref())).collect();
-    export_scene(args.task.scene_file(), &files, &out).with_context(|| format!("exporting {}", args.task))?;
+    with_scene_files(&cfg.env.nut, |files| export_scene(args.task.scene_file(), files, &out)).with_context(|| format!("exporting {}", args.task))?;
     println!("{}", out.display());
     Ok(())
 }

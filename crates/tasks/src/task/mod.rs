@@ -122,8 +122,8 @@ impl FromStr for TaskKind {
 }
 
 /// The MJCF files the scenes are compiled from: the shared pegs and every task's scene (each `<include>`s
-/// the robot files of the sim crate). `pegs.xml` holds the nut's material as its defaults
-/// ([`NUT_MATERIAL`]); [`scene_files`] writes the configured one in.
+/// the robot files of the sim crate). `pegs.xml` holds the nut's material as its defaults; [`scene_files`]
+/// writes the configured one in.
 pub const TASK_FILES: &[MjcfFile] = &[
     ("pegs.xml", include_str!("../../../../assets/mjcf/pegs.xml")),
     door::SPEC.scene,
@@ -133,7 +133,7 @@ pub const TASK_FILES: &[MjcfFile] = &[
 ];
 
 /// The nut class's material attributes exactly as `pegs.xml` writes them (the defaults of `env.nut`).
-pub const NUT_MATERIAL: &str = r#"density="300" friction="0.95 0.02 0.0001""#;
+const NUT_MATERIAL: &str = r#"density="300" friction="0.95 0.02 0.0001""#;
 
 /// [`TASK_FILES`] with the nut's `density` and `friction` from `nut` in `pegs.xml`'s nut class. With the
 /// default material the files are the embedded ones, byte for byte.
@@ -147,6 +147,13 @@ pub fn scene_files(nut: &NutPlacement) -> Vec<(&'static str, Cow<'static, str>)>
             _ => (name, Cow::Borrowed(text)),
         })
         .collect()
+}
+
+/// Runs `f` on [`scene_files`] as borrowed (name, contents) pairs, the form the sim crate compiles.
+pub fn with_scene_files<R>(nut: &NutPlacement, f: impl FnOnce(&[(&str, &str)]) -> R) -> R {
+    let files = scene_files(nut);
+    let pairs: Vec<(&str, &str)> = files.iter().map(|(name, text)| (*name, text.as_ref())).collect();
+    f(&pairs)
 }
 
 /// What a task's scene does with its handles: reset, read, and the rules that depend on its objects.
