@@ -341,3 +341,22 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
     assert_ne!(plain_rows[2..], whole_rows[2..], "refreshed pools start elsewhere");
     assert_eq!(whole_rows, rows(&split), "a resumed run refreshes as the uninterrupted one");
 }
+
+#[test]
+fn config_check_validates_a_recipe_as_train_loads_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let door = root.join("recipes/door/paper.toml");
+    let (ok, stdout, stderr) = run(&["config", "--check", &door.to_string_lossy()]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("recipe 'paper' for door (protocol paper): valid"), "{stdout}");
+    assert!(stdout.contains("#   reach: learned, at most") && stdout.contains("#   grasp: scripted, not trained"), "{stdout}");
+    assert!(stdout.contains("[sac]"), "the run-wide configuration follows: {stdout}");
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("retry.toml");
+    let text = std::fs::read_to_string(&door).unwrap();
+    let grasp = "skill = { kind = \"grasp\"";
+    assert!(text.contains(grasp), "the door recipe has a scripted grasp");
+    std::fs::write(&bad, text.replacen(grasp, "retry = { from = \"reach\", times = 1 }\nskill = { kind = \"grasp\"", 1)).unwrap();
+    let (ok, _, stderr) = run(&["config", "--check", &bad.to_string_lossy()]);
+    assert!(!ok && stderr.contains("protocol = \"paper\"") && stderr.contains("grasp"), "{stderr}");
+}
