@@ -59,14 +59,15 @@ def trace(env, actor, episodes=12):
         obs, _ = env.reset(seed=seed)
         marks = []
         for t in range(1, 301):
-            obs, _, terminated, truncated, _ = env.step(actor.act(obs))
+            obs, _, terminated, truncated, info = env.step(actor.act(obs))
             if t % 50 == 0 or terminated or truncated:
                 d = obs[NUT] - obs[PEG]
                 marks.append(f"t{t}: xy {np.hypot(d[0], d[1]) * 100:4.1f} z {d[2] * 100:5.1f} "
                              f"yaw {np.degrees(modulo_quarter_turn(yaw(obs[QUAT]))):5.1f} tilt {tilt_deg(obs[QUAT]):3.0f}")
             if terminated or truncated:
                 break
-        print(f"reset seed {seed}{' (success)' if terminated else ''}: " + " | ".join(marks))
+        end = next((k for k in ("success", "object_lost", "unstable") if info.get(k)), "end" if terminated else "")
+        print(f"reset seed {seed}{f' ({end})' if end else ''}: " + " | ".join(marks))
 
 
 def main():
