@@ -20,8 +20,8 @@ pub struct ConfigArgs {
 
 /// Prints the configuration as TOML.
 pub fn run(args: &ConfigArgs) -> anyhow::Result<()> {
-    if let Some(path) = args.check.as_deref().filter(|p| is_recipe(p)) {
-        return check_recipe(path);
+    if let Some((path, text)) = args.check.as_deref().and_then(|p| recipe_text(p).map(|t| (p, t))) {
+        return check_recipe(&Recipe::from_toml(&text, &path.display().to_string())?);
     }
     let cfg = resolve_config(args.check.as_deref(), None)?;
     let largest_obs = TaskKind::ALL.iter().map(|t| t.obs_dim()).max().unwrap_or(0);
@@ -30,25 +30,25 @@ pub fn run(args: &ConfigArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Whether the file parses as TOML with a top-level `stages` array (what only recipes have).
-fn is_recipe(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else { return false };
-    text.parse::<toml::Table>().is_ok_and(|t| t.get("stages").is_some_and(toml::Value::is_array))
+/// The file's text when it parses as TOML with a top-level `stages` array (what only recipes have).
+fn recipe_text(path: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let is_recipe = text.parse::<toml::Table>().is_ok_and(|t| t.get("stages").is_some_and(toml::Value::is_array));
+    is_recipe.then_some(text)
 }
 
-/// Loads the recipe as `train --recipe` does, checks each learned stage's memory, and prints its stages
-/// (as TOML comments) and its run-wide configuration.
-fn check_recipe(path: &Path) -> anyhow::Result<()> {
-    let recipe = Recipe::load(path)?;
+/// Checks each learned stage's memory of a loaded (so validated) recipe, and prints its stages (as TOML
+/// comments) and its run-wide configuration.
+fn check_recipe(recipe: &Recipe) -> anyhow::Result<()> {
     let mut out = format!("# recipe '{}' for {} (protocol {}): valid\n", recipe.name, recipe.task, recipe.protocol.name());
     for (stage, plan) in recipe.stages().iter().zip(&recipe.plans) {
-        let kind = if stage.skill.is_learned() { "learned" } else { "scripted" };
-        if stage.skill.is_learned() {
+        let what = if stage.skill.is_learned() {
             check_memory(&plan.cfg.sac, recipe.task.obs_dim()).with_context(|| format!("recipe stage '{}'", stage.name))?;
-        }
-        let budget = plan.max_env_steps.map_or_else(|| "no step budget".to_string(), |n| format!("at most {n} env steps"));
-        let budget = if stage.skill.is_learned() { budget } else { "not trained".to_string() };
-        out.push_str(&format!("#   {}: {kind}, {budget}\n", stage.name));
+            plan.max_env_steps.map_or_else(|| "learned, no step budget".to_string(), |n| format!("learned, at most {n} env steps"))
+        } else {
+            "scripted, not trained".to_string()
+        };
+        out.push_str(&format!("#   {}: {what}\n", stage.name));
     }
     print!("{out}{}", recipe.base.to_toml());
     Ok(())
