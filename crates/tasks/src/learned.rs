@@ -213,9 +213,10 @@ pub struct AssembleSkill {
 }
 
 /// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
-/// (in xy), the reward adds `k * max(0, (peg_z + height) - nut_z)`, so that the way to Eq. 11's optimum
-/// goes up over the peg's top and down around it. Within `radius` the term is 0, so entering the column
-/// above the peg never lowers the reward.
+/// (in xy), the reward adds `k * max(0, (peg_z + h) - nut_z)`, so that the way to Eq. 11's optimum
+/// goes up over the peg's top and down around it. `h` is `height`, or with `ramp` a cone: `height` at
+/// `radius`, falling linearly to 0 at `ramp` from the axis. Within `radius` the term is 0, so entering the
+/// column above the peg never lowers the reward.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Clearance {
@@ -225,13 +226,22 @@ pub struct Clearance {
     pub height: f64,
     /// xy distance from the peg's axis inside which the term is off, m.
     pub radius: f64,
+    /// xy distance from the peg's axis beyond which the term is off, m (> `radius`); between the two the
+    /// clearance height falls linearly, so a nut far from the peg may travel low and rises as it nears it
+    /// (default none: `height` everywhere off the axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp: Option<f64>,
 }
 
 impl Clearance {
     /// The clearance term for a nut at `nut` and a peg whose origin is `peg`.
     pub fn reward(&self, nut: &[f64; 3], peg: &[f64; 3]) -> f64 {
-        let off_axis = (nut[0] - peg[0]).hypot(nut[1] - peg[1]) > self.radius;
-        if off_axis { self.k * (peg[2] + self.height - nut[2]).max(0.0) } else { 0.0 }
+        let d = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
+        if d <= self.radius {
+            return 0.0;
+        }
+        let h = self.ramp.map_or(self.height, |outer| self.height * ((outer - d) / (outer - self.radius)).clamp(0.0, 1.0));
+        self.k * (peg[2] + h - nut[2]).max(0.0)
     }
 }
 
@@ -291,6 +301,7 @@ impl LearnedSkill {
                 if let Some(c) = &s.clearance {
                     cost("clearance.k", &[c.k])?;
                     thr("clearance.height/clearance.radius", &[c.height, c.radius])?;
+                    ok(c.ramp.is_none_or(|outer| outer.is_finite() && outer > c.radius), "clearance.ramp", "must be finite and > clearance.radius")?;
                 }
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }

@@ -198,7 +198,7 @@ fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
     use skillchain_tasks::skills::Clearance;
     let mut s = skill(TaskKind::NutRound, "assemble");
     if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
-        a.clearance = Some(Clearance { k: -1.0, height: 0.12, radius: 0.01 });
+        a.clearance = Some(Clearance { k: -1.0, height: 0.12, radius: 0.01, ramp: None });
     }
     // Peg origin (0.23, 0.10, 0.85): clearance height 0.97. A nut 0.2 m off in x at z = 0.87 is 0.1 m
     // below it: Eq. 11 gives -2 * 0.04 - 1 * 4e-4, the clearance -1 * 0.1.
@@ -216,9 +216,31 @@ fn assembly_clearance_shaping_costs_height_below_the_peg_top_only_off_axis() {
     let (inside, _) = evaluate(&s, &nut_q([0.0; 3], [0.239, 0.10, 0.90], 0.0)).unwrap();
     assert!(inside > outside, "{inside} > {outside}");
     if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
-        a.clearance = Some(Clearance { k: 1.0, height: 0.12, radius: 0.01 });
+        a.clearance = Some(Clearance { k: 1.0, height: 0.12, radius: 0.01, ramp: None });
     }
     assert!(s.validate().unwrap_err().contains("clearance.k"));
+}
+
+#[test]
+fn assembly_clearance_ramp_lowers_the_clearance_height_away_from_the_peg() {
+    use skillchain_tasks::skills::Clearance;
+    let c = Clearance { k: -10.0, height: 0.13, radius: 0.006, ramp: Some(0.156) };
+    let peg = [0.23, 0.10, 0.85];
+    // 8.1 cm off the axis (half way between 0.6 and 15.6 cm): clearance height 0.065 over the origin; a
+    // nut 2 cm over it is 4.5 cm below, costing -10 * 0.045.
+    assert_relative_eq!(c.reward(&[0.311, 0.10, 0.87], &peg), -0.45, epsilon = 1e-12);
+    // Just outside the inner radius (6.1 mm) nearly the full height: 0.13 * 14.99 / 15.
+    assert_relative_eq!(c.reward(&[0.2361, 0.10, 0.87], &peg), -10.0 * (0.13 * 0.1499 / 0.15 - 0.02), epsilon = 1e-9);
+    // Beyond the ramp, and inside the radius, nothing.
+    assert_eq!(c.reward(&[0.40, 0.10, 0.86], &peg), 0.0);
+    assert_eq!(c.reward(&[0.235, 0.10, 0.86], &peg), 0.0);
+    // Rising and nearing both pay: the term's slope points up and in.
+    assert!(c.reward(&[0.311, 0.10, 0.88], &peg) > c.reward(&[0.311, 0.10, 0.87], &peg));
+    let mut s = skill(TaskKind::NutSquare, "assemble");
+    if let Skill::Learned(LearnedSkill::Assemble(a)) = &mut s {
+        a.clearance = Some(Clearance { ramp: Some(0.005), ..c });
+    }
+    assert!(s.validate().unwrap_err().contains("clearance.ramp"));
 }
 
 #[test]
@@ -288,7 +310,7 @@ fn reward_terms_are_the_named_parts_of_the_reward_and_sum_to_it() {
 
     let mut a = skill(TaskKind::NutRound, "assemble");
     if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut a {
-        x.clearance = Some(skillchain_tasks::skills::Clearance { k: -2.0, height: 0.13, radius: 0.01 });
+        x.clearance = Some(skillchain_tasks::skills::Clearance { k: -2.0, height: 0.13, radius: 0.01, ramp: None });
         x.k_orientation = -1.0;
     }
     let Skill::Learned(l) = &a else { panic!("assemble is learned") };
