@@ -33,7 +33,19 @@ enum Command {
     Bench(commands::bench::BenchCommand),
 }
 
+/// Restores the default action of SIGPIPE, which Rust's runtime ignores: output piped into a reader that
+/// stops early (`skillchain config | head`) then ends the process quietly, as for other Unix tools,
+/// instead of a panic on the failed write.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread exists; SIG_DFL is a valid disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> anyhow::Result<()> {
+    quiet_on_closed_pipe();
     tracing_subscriber::fmt()
         .with_env_filter(EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")))
         .with_writer(std::io::stderr)

@@ -360,3 +360,15 @@ fn config_check_validates_a_recipe_as_train_loads_it() {
     let (ok, _, stderr) = run(&["config", "--check", &bad.to_string_lossy()]);
     assert!(!ok && stderr.contains("protocol = \"paper\"") && stderr.contains("grasp"), "{stderr}");
 }
+
+#[cfg(unix)]
+#[test]
+fn output_into_a_closed_pipe_ends_quietly_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(BIN).arg("config").stdout(writer).output().expect("binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(13), "ended by SIGPIPE: {:?}", out.status);
+}
