@@ -11,19 +11,19 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("door", "turn", 0.9),
     ("door", "pull", 0.9),
     ("door", "chain", 0.9),
-    // Seed 1 of the stack's paper recipe, below the paper's chain bar (4 x 500: chain 91.05 %); the smoke
-    // episodes score reach 1.0, grasp 1.0, reach-over 1.0, put 0.7, chain 0.7.
+    // Seed 2 of the stack's paper recipe (4 x 500: chain 96.80 %); the smoke episodes score reach 1.0,
+    // grasp 1.0, reach-over 0.9, put 1.0, chain 0.9.
     ("stack", "reach", 0.8),
     ("stack", "grasp", 0.9),
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.6),
     ("stack", "chain", 0.6),
-    // Seed 2 of the round nut's paper recipe (4 x 500: chain 91.60 %); the smoke episodes score every
-    // stage and the chain 1.0.
+    // Seed 1 of the round nut's paper recipe (4 x 500: chain 97.65 %); the smoke episodes score reach-above
+    // 1.0, align 1.0, reach-handle 0.9, grasp 8 of 9, assemble 1.0, put 1.0, chain 0.8.
     ("nut-round", "reach-above", 0.9),
     ("nut-round", "align", 0.8),
-    ("nut-round", "reach-handle", 0.9),
-    ("nut-round", "grasp", 0.9),
+    ("nut-round", "reach-handle", 0.8),
+    ("nut-round", "grasp", 0.8),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "chain", 0.7),
     // Seed 1 of the square nut's paper recipe, whose assembly never succeeds (4 x 500: reach-above
