@@ -169,3 +169,25 @@ fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
     }
     assert!(checked >= 9, "only {checked} shipped stages found");
 }
+
+/// Each end-to-end recipe's budget is the env steps its task's shipped paper-protocol chain used (the sum
+/// of the shipped learned stages' `summary.json` env steps), so "same budget" in RESULTS is what the
+/// recipe trains (retraining a shipped chain without updating the baseline's budget fails here).
+#[test]
+fn end_to_end_budgets_equal_the_shipped_paper_chains_env_steps() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for task in TaskKind::ALL {
+        let paper = Recipe::load(&root.join("recipes").join(task.name()).join("paper.toml")).expect("paper recipe loads");
+        let shipped = root.join("policies").join(task.name()).join("paper");
+        let chain_steps: u64 = paper
+            .stages()
+            .iter()
+            .filter_map(|stage| std::fs::read_to_string(shipped.join(&stage.name).join("summary.json")).ok())
+            .map(|text| serde_json::from_str::<serde_json::Value>(&text).expect("summary.json parses")["env_steps"].as_u64().expect("env_steps"))
+            .sum();
+        assert!(chain_steps > 0, "{task}: no shipped paper stage summaries");
+        let end_to_end = Recipe::load(&root.join("recipes").join(task.name()).join("end-to-end.toml")).expect("end-to-end recipe loads");
+        let budget = end_to_end.plans[0].max_env_steps.expect("the end-to-end recipe states its budget");
+        assert_eq!(budget, chain_steps, "{task}: end-to-end budget against the shipped chain's env steps");
+    }
+}
