@@ -1,6 +1,7 @@
 //! Recipes: the shipped ones load, per-stage overrides reach only their stage, hand-over settings travel
 //! with the chain, and bad recipes are rejected naming the key or stage.
 use skillchain_pipeline::recipe::{Recipe, RecipeError};
+use skillchain_pipeline::train::StageSummary;
 use skillchain_tasks::protocol::Protocol;
 use skillchain_tasks::TaskKind;
 use std::path::Path;
@@ -182,10 +183,13 @@ fn end_to_end_budgets_equal_the_shipped_paper_chains_env_steps() {
         let chain_steps: u64 = paper
             .stages()
             .iter()
-            .filter_map(|stage| std::fs::read_to_string(shipped.join(&stage.name).join("summary.json")).ok())
-            .map(|text| serde_json::from_str::<serde_json::Value>(&text).expect("summary.json parses")["env_steps"].as_u64().expect("env_steps"))
+            .filter(|stage| stage.skill.is_learned())
+            .map(|stage| {
+                let path = shipped.join(&stage.name).join("summary.json");
+                let text = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                serde_json::from_slice::<StageSummary>(&text).expect("summary.json parses").env_steps
+            })
             .sum();
-        assert!(chain_steps > 0, "{task}: no shipped paper stage summaries");
         let end_to_end = Recipe::load(&root.join("recipes").join(task.name()).join("end-to-end.toml")).expect("end-to-end recipe loads");
         let budget = end_to_end.plans[0].max_env_steps.expect("the end-to-end recipe states its budget");
         assert_eq!(budget, chain_steps, "{task}: end-to-end budget against the shipped chain's env steps");
