@@ -4,6 +4,7 @@
 use crate::quantities::{Objects, Quantities};
 use crate::reward_geometry::{add, base_tilt, below, distance, held_xy, sq_errors, weighted};
 pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
+pub use crate::assembly_shaping::{Approach, Clearance};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -210,38 +211,23 @@ pub struct AssembleSkill {
     /// none = the paper's Eq. 11, whose straight line to the peg's origin runs into the peg's side).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clearance: Option<Clearance>,
-}
-
-/// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
-/// (in xy), the reward adds `k * max(0, (peg_z + h) - nut_z)`, so that the way to Eq. 11's optimum
-/// goes up over the peg's top and down around it. `h` is `height`, or with `ramp` a cone: `height` at
-/// `radius`, falling linearly to 0 at `ramp` from the axis. Within `radius` the term is 0, so entering the
-/// column above the peg never lowers the reward.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Clearance {
-    /// Weight per metre below the clearance height (<= 0).
-    pub k: f64,
-    /// Clearance height of the nut's centre above the peg's origin, m (the peg's top is 0.1 m above it).
-    pub height: f64,
-    /// xy distance from the peg's axis inside which the term is off, m.
-    pub radius: f64,
-    /// xy distance from the peg's axis beyond which the term is off, m (> `radius`); between the two the
-    /// clearance height falls linearly, so a nut far from the peg may travel low and rises as it nears it
-    /// (default none: `height` everywhere off the axis).
+    /// Measures the linear distance term (`k_distance`) along the way over the peg's top instead of the
+    /// straight line (our shaping; default none = the straight line to Eq. 11's target).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ramp: Option<f64>,
+    pub approach: Option<Approach>,
 }
 
-impl Clearance {
-    /// The clearance term for a nut at `nut` and a peg whose origin is `peg`.
-    pub fn reward(&self, nut: &[f64; 3], peg: &[f64; 3]) -> f64 {
-        let d = (nut[0] - peg[0]).hypot(nut[1] - peg[1]);
-        if d <= self.radius {
-            return 0.0;
-        }
-        let h = self.ramp.map_or(self.height, |outer| self.height * ((outer - d) / (outer - self.radius)).clamp(0.0, 1.0));
-        self.k * (peg[2] + h - nut[2]).max(0.0)
+impl AssembleSkill {
+    /// The reward's terms for a nut at `nut` (orientation `nut_rpy`) and a peg whose origin is `peg`, in
+    /// [`LearnedSkill::term_names`]' order: Eq. 11's quadratic, orientation, distance, tilt, clearance.
+    fn terms(&self, nut: &crate::quantities::Pose, nut_rpy: &[f64; 3], peg: &[f64; 3]) -> [f64; 5] {
+        let target = add(peg, &self.offset);
+        let e2 = sq_errors(&nut.pos, &target);
+        let dyaw = symmetric_angle(nut_rpy[2], self.symmetry);
+        let d = self.approach.map_or_else(|| distance(&e2), |a| a.distance(&nut.pos, peg, &target));
+        let clear = self.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg));
+        let tilt = self.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
+        [weighted(&self.k, &e2), self.k_orientation * dyaw * dyaw, self.k_distance * d, tilt, clear]
     }
 }
 
@@ -303,6 +289,10 @@ impl LearnedSkill {
                     thr("clearance.height/clearance.radius", &[c.height, c.radius])?;
                     ok(c.ramp.is_none_or(|outer| outer.is_finite() && outer > c.radius), "clearance.ramp", "must be finite and > clearance.radius")?;
                 }
+                if let Some(a) = &s.approach {
+                    thr("approach.height/approach.radius", &[a.height, a.radius])?;
+                    ok(s.k_distance < 0.0, "approach", "measures the k_distance term, which is 0")?;
+                }
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
         }
@@ -340,11 +330,7 @@ impl LearnedSkill {
             }
             LearnedSkill::Assemble(s) => {
                 let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { return };
-                let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
-                let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
-                let clear = s.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg_pos));
-                let tilt = s.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
-                out.copy_from_slice(&[weighted(&s.k, &e2), s.k_orientation * dyaw * dyaw, s.k_distance * distance(&e2), tilt, clear]);
+                out.copy_from_slice(&s.terms(nut, nut_rpy, peg_pos));
             }
             LearnedSkill::Turn(s) => {
                 let Objects::Door { hinge, latch, .. } = q.objects else { return };
@@ -398,13 +384,10 @@ impl LearnedSkill {
                 let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
                 let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
                 let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
-                let linear = s.k_distance * distance(&e2);
-                let up = up_axis_cosine(&nut.quat);
                 let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
-                let level = s.success_tilt.is_none_or(|max| up > max.cos());
+                let level = s.success_tilt.is_none_or(|max| up_axis_cosine(&nut.quat) > max.cos());
                 let still = s.success_speed.is_none_or(|max| nut_vel.iter().map(|v| v * v).sum::<f64>() < max * max);
-                let clear = s.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg_pos));
-                let r = weighted(&s.k, &e2) + s.k_orientation * dyaw * dyaw + linear + s.k_tilt * (1.0 - up) + clear;
+                let r = s.terms(nut, nut_rpy, peg_pos).iter().sum();
                 Some((r, below(&e2, &s.success_sq) && square && level && still))
             }
         }

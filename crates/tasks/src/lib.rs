@@ -3,6 +3,7 @@
 //! skills a stage runs, learned (`learned`: the paper's rewards and success criteria) or scripted
 //! (`scripted`: grasp, put and our corrections, each with its execution); the chains as data (`chains`)
 //! and the paper-protocol check (`protocol`).
+pub mod assembly_shaping;
 pub mod bench;
 pub mod chains;
 pub mod config;

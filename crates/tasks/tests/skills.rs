@@ -244,6 +244,44 @@ fn assembly_clearance_ramp_lowers_the_clearance_height_away_from_the_peg() {
 }
 
 #[test]
+fn assembly_approach_measures_the_distance_term_over_the_peg_top() {
+    use skillchain_tasks::skills::Approach;
+    let a = Approach { height: 0.14, radius: 0.006 };
+    let peg = [0.23, 0.10, 0.85];
+    // 20 cm off the axis, 2 cm over the origin: to V = (0.23, 0.10, 0.99), then 0.14 down to the origin.
+    assert_relative_eq!(a.distance(&[0.43, 0.10, 0.87], &peg, &peg), (0.04f64 + 0.0144).sqrt() + 0.14, epsilon = 1e-12);
+    // In the column (3 mm off the axis) the straight line: sqrt(9e-6 + 0.05^2).
+    assert_relative_eq!(a.distance(&[0.233, 0.10, 0.90], &peg, &peg), (9e-6f64 + 0.0025).sqrt(), epsilon = 1e-12);
+    // Off the axis, rising shortens the way (the straight line would prefer sinking toward the origin).
+    assert!(a.distance(&[0.33, 0.10, 0.90], &peg, &peg) < a.distance(&[0.33, 0.10, 0.86], &peg, &peg));
+    // Leaving the column below V costs the climb back: 2 x (V - z) more at 5 cm under V.
+    let inside = a.distance(&[0.235, 0.10, 0.94], &peg, &peg);
+    let outside = a.distance(&[0.237, 0.10, 0.94], &peg, &peg);
+    assert_relative_eq!(outside - inside, 0.1, epsilon = 1e-3);
+    // At V's height the step into the column is about the radius, the level way to V (7 mm off: 0.147;
+    // 5 mm off: 0.1401), not the climb.
+    let step = a.distance(&[0.237, 0.10, 0.99], &peg, &peg) - a.distance(&[0.235, 0.10, 0.99], &peg, &peg);
+    assert!(step > 0.0 && step < 0.007, "{step}");
+    // In the skill it replaces the straight line of the k_distance term: Eq. 11 -2 * 0.04 - 4e-4, then -1 x the way.
+    let mut s = skill(TaskKind::NutRound, "assemble");
+    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
+        x.k_distance = -1.0;
+        x.approach = Some(a);
+    }
+    let (r, _) = evaluate(&s, &nut_q([0.0; 3], [0.43, 0.10, 0.87], 0.0)).unwrap();
+    assert_relative_eq!(r, -2.0 * 0.04 - 4e-4 - ((0.0544f64).sqrt() + 0.14), epsilon = 1e-12);
+    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
+        x.k_distance = 0.0;
+    }
+    assert!(s.validate().unwrap_err().contains("approach"), "without k_distance it would do nothing");
+    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
+        x.k_distance = -1.0;
+        x.approach = Some(Approach { radius: -0.01, ..a });
+    }
+    assert!(s.validate().unwrap_err().contains("approach.radius"));
+}
+
+#[test]
 fn hand_over_facts_measure_the_end_state_against_the_stage_target() {
     use skillchain_tasks::diagnose::facts;
     let s = skill(TaskKind::NutRound, "assemble");
