@@ -1,6 +1,7 @@
 //! Our shaping of the assembly's reward (none of it in the paper's Eq. 11): the clearance cost, and the
 //! linear distance term measured over the peg's top. Both steer the nut up over the peg and down around it
 //! instead of along Eq. 11's straight line to the peg's origin, which runs into the peg's side.
+use crate::reward_geometry::{distance, sq_errors};
 use serde::{Deserialize, Serialize};
 
 /// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
@@ -40,7 +41,8 @@ impl Clearance {
 /// than `radius` from the peg's axis (in xy) its distance to the target T is `|P_n - V| + |V - T|`, V the
 /// point on the axis `height` over the peg's origin; within `radius` it is the straight `|P_n - T|`. So the
 /// shortest way to Eq. 11's target goes to the column over the peg and down it, and leaving the column
-/// below V costs the climb back. At V itself the two measures agree.
+/// below V costs the climb back. At V's height the step into the column changes the distance by about
+/// `radius` (the level way to V), not by the climb.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Approach {
@@ -53,11 +55,10 @@ pub struct Approach {
 impl Approach {
     /// The distance of a nut at `nut` from `target` by way of the column over the peg whose origin is `peg`.
     pub fn distance(&self, nut: &[f64; 3], peg: &[f64; 3], target: &[f64; 3]) -> f64 {
-        let norm = |a: &[f64; 3], b: &[f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
         if (nut[0] - peg[0]).hypot(nut[1] - peg[1]) <= self.radius {
-            return norm(nut, target);
+            return distance(&sq_errors(nut, target));
         }
         let via = [peg[0], peg[1], peg[2] + self.height];
-        norm(nut, &via) + norm(&via, target)
+        distance(&sq_errors(nut, &via)) + distance(&sq_errors(&via, target))
     }
 }
