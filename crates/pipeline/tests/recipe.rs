@@ -175,6 +175,15 @@ fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
 /// of the shipped learned stages' `summary.json` env steps), so "same budget" in RESULTS is what the
 /// recipe trains (retraining a shipped chain without updating the baseline's budget fails here).
 #[test]
+fn end_to_end_recipes_see_the_paper_recipes_scene_and_observation() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for task in TaskKind::ALL {
+        let load = |name: &str| Recipe::load(&root.join("recipes").join(task.name()).join(format!("{name}.toml"))).expect("recipe loads");
+        assert_eq!(load("end-to-end").base.env, load("paper").base.env, "{task}: [env] of end-to-end.toml against paper.toml");
+    }
+}
+
+#[test]
 fn end_to_end_budgets_equal_the_shipped_paper_chains_env_steps() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     for task in TaskKind::ALL {
