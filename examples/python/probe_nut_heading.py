@@ -13,16 +13,10 @@ import argparse
 import numpy as np
 import skillchain
 
-# The nut tasks' Table-1 observation: the grip site's quaternion (w, x, y, z), the nut's position and
-# quaternion, its handle's position, the peg's position.
-HAND, NUT, QUAT, HANDLE, PEG = slice(3, 7), slice(32, 35), slice(35, 39), slice(45, 48), slice(51, 54)
+from probe_nut_yaw import HAND, NUT, PEG, QUAT, tilt_deg
 
-
-def tilt_deg(q, down=False):
-    """The angle of the body's z axis from straight up (from straight down with `down`), degrees."""
-    w, x, y, z = q
-    cos = 1 - 2 * (x * x + y * y)
-    return float(np.degrees(np.arccos(np.clip(-cos if down else cos, -1.0, 1.0))))
+# The nut tasks' Table-1 observation: the nut handle's position (the other slices: probe_nut_yaw.py).
+HANDLE = slice(45, 48)
 
 
 def heading_deg(obs):

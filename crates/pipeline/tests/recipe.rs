@@ -171,9 +171,7 @@ fn shipped_stage_configs_equal_what_their_recipes_resolve_to() {
     assert!(checked >= 9, "only {checked} shipped stages found");
 }
 
-/// Each end-to-end recipe's budget is the env steps its task's shipped paper-protocol chain used (the sum
-/// of the shipped learned stages' `summary.json` env steps), so "same budget" in RESULTS is what the
-/// recipe trains (retraining a shipped chain without updating the baseline's budget fails here).
+/// Each end-to-end recipe observes the same scene as its task's paper recipe, so only the decomposition differs.
 #[test]
 fn end_to_end_recipes_see_the_paper_recipes_scene_and_observation() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -183,6 +181,9 @@ fn end_to_end_recipes_see_the_paper_recipes_scene_and_observation() {
     }
 }
 
+/// Each end-to-end recipe's budget is the env steps its task's shipped paper-protocol chain used (the sum
+/// of the shipped learned stages' `summary.json` env steps), so "same budget" in RESULTS is what the
+/// recipe trains (retraining a shipped chain without updating the baseline's budget fails here).
 #[test]
 fn end_to_end_budgets_equal_the_shipped_paper_chains_env_steps() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

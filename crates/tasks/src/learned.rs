@@ -299,8 +299,7 @@ impl LearnedSkill {
                     ok(s.k_distance < 0.0, "approach", "measures the k_distance term, which is 0")?;
                 }
                 if let Some(h) = &s.handle_heading {
-                    cost("handle_heading.k", &[h.k])?;
-                    ok(h.k < 0.0 && h.yaw.is_finite(), "handle_heading", "needs k < 0 and a finite yaw")?;
+                    ok(h.k.is_finite() && h.k < 0.0 && h.yaw.is_finite(), "handle_heading", "needs a finite k < 0 and a finite yaw")?;
                 }
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }
