@@ -18,20 +18,23 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("stack", "reach-over", 0.9),
     ("stack", "put", 0.6),
     ("stack", "chain", 0.6),
-    // Seed 1 of the round nut's paper recipe (4 x 500: chain 97.65 %); the smoke episodes score reach-above
-    // 1.0, align 1.0, reach-handle 0.9, grasp 8 of 9, assemble 1.0, put 1.0, chain 0.8.
+    // Seed 3 of the round nut's paper recipe (4 x 500: chain 99.55 %); the smoke episodes score 1.0 at
+    // every stage and for the chain.
     ("nut-round", "reach-above", 0.9),
     ("nut-round", "align", 0.8),
     ("nut-round", "reach-handle", 0.8),
     ("nut-round", "grasp", 0.8),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "chain", 0.7),
-    // Seed 1 of the square nut's paper recipe, whose assembly never succeeds (4 x 500: reach-above
-    // 99.05 %, align 90.25 %, reach-handle 98.49 %, grasp 87.79 %, assembly 0.06 %): the stages before it.
+    // Seed 3 of the square nut's paper recipe (4 x 500: assembly 64.94 %, chain 64.00 %); the smoke
+    // episodes score 1.0 at every stage but the assembly (0.7) and the chain (0.7).
     ("nut-square", "reach-above", 0.9),
-    ("nut-square", "align", 0.7),
-    ("nut-square", "reach-handle", 0.8),
-    ("nut-square", "grasp", 0.7),
+    ("nut-square", "align", 0.9),
+    ("nut-square", "reach-handle", 0.9),
+    ("nut-square", "grasp", 0.9),
+    ("nut-square", "assemble", 0.4),
+    ("nut-square", "put", 0.9),
+    ("nut-square", "chain", 0.4),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
