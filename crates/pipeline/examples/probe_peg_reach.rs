@@ -2,9 +2,10 @@
 //! heading of the nut's handle and each height of the nut's centre over the peg's origin, damped least
 //! squares from several start poses puts the grip site where the grasp holds the handle (`along_handle`
 //! out along it from the handle site) and turns the hand toward pointing straight down, within the joint
-//! limits, giving the orientation less weight phase by phase until the position is reached; it prints the
-//! smallest tilt (deg) of the hand at which the grip site is within 2 mm of that point, once with the hand's yaw free and once with the fingers closing across the handle (the grasp's
-//! yaw, either way round), or "-" where no start got there.
+//! limits, giving the orientation less weight phase by phase until the position is reached. It prints the
+//! smallest tilt (deg) of the hand at which the grip site is within 2 mm of that point, once with the
+//! hand's yaw free and once with the fingers closing across the handle (the grasp's yaw, either way
+//! round), or "-" where no start got there.
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_peg_reach -- [nut-square|nut-round] [along_handle]
 use skillchain_sim::ik::{dls_step, rotation_error, DAMPING};
 use skillchain_tasks::quantities::Objects;
