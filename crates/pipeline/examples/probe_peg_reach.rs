@@ -29,7 +29,6 @@ fn main() {
     let handle_arm = (handle_pos[0] - nut.pos[0]).hypot(handle_pos[1] - nut.pos[1]) + along;
     let handle_dz = handle_pos[2] - nut.pos[2];
     let home = env.home_qpos();
-    let closing = closing_axis_in_grip_frame(&mut env, &home);
     println!("{task}: peg at {peg_pos:.3?}, grip point {:.1} mm from the ring's centre; min hand tilt (deg), yaw free / grasp yaw", handle_arm * 1e3);
     for dz in HEIGHTS {
         let cells: Vec<String> = HEADINGS_DEG
@@ -38,7 +37,7 @@ fn main() {
                 let psi = deg.to_radians();
                 let target = [peg_pos[0] + handle_arm * psi.cos(), peg_pos[1] + handle_arm * psi.sin(), peg_pos[2] + dz + handle_dz];
                 let free = min_tilt(&mut env, &home, &target, None);
-                let grasp = [psi, psi + std::f64::consts::PI].iter().filter_map(|&p| min_tilt(&mut env, &home, &target, Some((p, closing)))).reduce(f64::min);
+                let grasp = [psi, psi + std::f64::consts::PI].iter().filter_map(|&p| min_tilt(&mut env, &home, &target, Some(p))).reduce(f64::min);
                 format!("{deg:>5.0}: {:>4} / {:>4}", fmt(free), fmt(grasp))
             })
             .collect();
@@ -50,26 +49,11 @@ fn fmt(tilt: Option<f64>) -> String {
     tilt.map_or("-".into(), |t| format!("{t:.0}"))
 }
 
-/// The fingers' closing direction in the grip site's frame (from the right finger's body to the left's).
-fn closing_axis_in_grip_frame(env: &mut TaskEnv, q: &[f64; 7]) -> [f64; 3] {
-    let sim = env.sim_mut();
-    sim.set_arm_q(q);
-    sim.forward();
-    let (m, d) = (sim.model(), sim.data());
-    let id = |name: &str| m.name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, name).expect("finger body");
-    let (l, r) = (d.xpos()[id("left_finger")], d.xpos()[id("right_finger")]);
-    let w = [l[0] - r[0], l[1] - r[1], l[2] - r[2]];
-    let g = sim.grip_mat();
-    let local: [f64; 3] = std::array::from_fn(|c| (0..3).map(|k| g[3 * k + c] * w[k]).sum());
-    let n = local.iter().map(|v| v * v).sum::<f64>().sqrt();
-    local.map(|v| v / n)
-}
-
 /// The smallest hand tilt (deg) over the start poses at which the grip site reached `target`; with
-/// `yaw = Some((psi, closing))` the hand is also turned so that its closing axis lies square to the
-/// handle's heading `psi` in the table's plane.
-fn min_tilt(env: &mut TaskEnv, home: &[f64; 7], target: &[f64; 3], yaw: Option<(f64, [f64; 3])>) -> Option<f64> {
-    (0..STARTS).filter_map(|s| solve(env, &start_pose(home, s), target, yaw)).reduce(f64::min)
+/// `heading = Some(psi)` the hand is also turned so that the fingers close square to the handle's heading
+/// `psi` in the table's plane.
+fn min_tilt(env: &mut TaskEnv, home: &[f64; 7], target: &[f64; 3], heading: Option<f64>) -> Option<f64> {
+    (0..STARTS).filter_map(|s| solve(env, &start_pose(home, s), target, heading)).reduce(f64::min)
 }
 
 /// Start `s`: the home pose, then deterministic spreads of joints 1, 4 and 7.
@@ -85,7 +69,7 @@ fn start_pose(home: &[f64; 7], s: usize) -> [f64; 7] {
 /// Damped least squares from `q0` in phases of falling orientation weight (level first, then giving way to
 /// the position): the hand's tilt (deg) after the first phase that ends with the grip site within
 /// `REACHED` of `target`, or none.
-fn solve(env: &mut TaskEnv, q0: &[f64; 7], target: &[f64; 3], yaw: Option<(f64, [f64; 3])>) -> Option<f64> {
+fn solve(env: &mut TaskEnv, q0: &[f64; 7], target: &[f64; 3], heading: Option<f64>) -> Option<f64> {
     let range = env.sim().handles().arm_range;
     let sim = env.sim_mut();
     let mut q = *q0;
@@ -94,10 +78,7 @@ fn solve(env: &mut TaskEnv, q0: &[f64; 7], target: &[f64; 3], yaw: Option<(f64, 
             sim.set_arm_q(&q);
             sim.forward();
             let (p, g) = (sim.grip_pos(), sim.grip_mat());
-            let rot = match yaw {
-                None => level_error(&g),
-                Some((psi, closing)) => rotation_error(&grasp_orientation(psi, &closing), &g),
-            };
+            let rot = heading.map_or_else(|| level_error(&g), |psi| rotation_error(&grasp_orientation(psi), &g));
             let mut jac = sim.grip_jacobian();
             jac[3..].iter_mut().flatten().for_each(|v| *v *= w);
             let twist = [target[0] - p[0], target[1] - p[1], target[2] - p[2], w * rot[0], w * rot[1], w * rot[2]];
@@ -121,12 +102,10 @@ fn level_error(g: &[f64; 9]) -> [f64; 3] {
     [-g[5], g[2], 0.0]
 }
 
-/// Row-major orientation of a hand pointing down whose closing axis (`closing`, in the grip frame, taken in
-/// its xy plane) lies square to the heading `psi` in the table's plane: with the z column straight down,
-/// x = (cos a, sin a, 0) and y = z x x = (sin a, -cos a, 0) turn a closing axis at angle b to the angle
-/// a - b, which is to be psi + pi/2.
-fn grasp_orientation(psi: f64, closing: &[f64; 3]) -> [f64; 9] {
-    let a = psi + std::f64::consts::FRAC_PI_2 + closing[1].atan2(closing[0]);
-    let (x, y) = ([a.cos(), a.sin(), 0.0], [a.sin(), -a.cos(), 0.0]);
+/// Row-major orientation of a hand pointing down whose fingers close square to the heading `psi` in the
+/// table's plane: the z column straight down and the y column, the fingers' closing axis (as the scripted
+/// orient stage takes it), along (sin psi, -cos psi); the x column is y x z.
+fn grasp_orientation(psi: f64) -> [f64; 9] {
+    let (x, y) = ([psi.cos(), psi.sin(), 0.0], [psi.sin(), -psi.cos(), 0.0]);
     [x[0], y[0], 0.0, x[1], y[1], 0.0, x[2], y[2], -1.0]
 }
