@@ -101,7 +101,8 @@ fn main() {
             let Objects::Nut { nut, nut_rpy, handle_pos, .. } = &q.objects else { panic!("nut task") };
             let world = [0, 1, 2].map(|i| q.ee.pos[i] - handle_pos[i]);
             let local = common::mm(skillchain_sim::math::mat_vec(&skillchain_sim::math::transpose(&skillchain_sim::math::quat_to_mat(&nut.quat)), &world));
-            println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}, wrist {:.2} rad, grip - handle in the nut frame {local:?} mm", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0), env.sim().arm_q()[6]);
+            let heading = (handle_pos[1] - nut.pos[1]).atan2(handle_pos[0] - nut.pos[0]).to_degrees();
+            println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}, wrist {:.2} rad, handle heading {heading:.0} deg (180: toward the robot), grip - handle in the nut frame {local:?} mm", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0), env.sim().arm_q()[6]);
         }
         let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
             if lost.is_none() && !en.quantities().grasping {

@@ -1,8 +1,8 @@
 //! Our shaping of the assembly's reward (none of it in the paper's Eq. 11): the clearance cost and the
 //! linear distance term measured over the peg's top, which both steer the nut up over the peg and down
-//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); and the
-//! handle's heading.
-use crate::reward_geometry::{distance, sq_errors};
+//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); the
+//! handle's heading; and the headings the orientation term measures the yaw from.
+use crate::reward_geometry::{distance, sq_errors, symmetric_angle};
 use serde::{Deserialize, Serialize};
 
 /// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
@@ -82,4 +82,11 @@ impl HandleHeading {
     pub fn reward(&self, nut_yaw: f64) -> f64 {
         self.k * (1.0 - (nut_yaw - self.yaw).cos())
     }
+}
+
+/// The nut's yaw `yaw` less the nearest of `headings` (world yaws of the handle, rad), in [-pi, pi): the
+/// orientation term's error when it counts only those of the hole's square-to-the-peg headings that the arm
+/// can hold level over the peg. `headings` is not empty (validated with the skill).
+pub fn nearest_heading_error(yaw: f64, headings: &[f64]) -> f64 {
+    headings.iter().map(|h| symmetric_angle(yaw - h, std::f64::consts::TAU)).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(0.0)
 }
