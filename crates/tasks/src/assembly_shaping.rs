@@ -2,6 +2,8 @@
 //! linear distance term measured over the peg's top, which both steer the nut up over the peg and down
 //! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); the
 //! handle's heading; and the headings the orientation term measures the yaw from.
+use crate::learned::{AssembleSkill, LearnedSkill};
+use crate::quantities::{Objects, Quantities};
 use crate::reward_geometry::{distance, sq_errors, symmetric_angle};
 use serde::{Deserialize, Serialize};
 
@@ -84,9 +86,42 @@ impl HandleHeading {
     }
 }
 
-/// The nut's yaw `yaw` less the nearest of `headings` (world yaws of the handle, rad), in [-pi, pi): the
-/// orientation term's error when it counts only those of the hole's square-to-the-peg headings that the arm
-/// can hold level over the peg. `headings` is not empty (validated with the skill).
+/// Potential-based shaping of the assembly toward the handle headings the arm can hold level over the peg:
+/// the potential is `k * dyaw^2`, dyaw the nut's yaw less the nearest of `headings`, and each step's reward
+/// adds the potential's change over the step. It pays for turning toward a listed heading while the turn
+/// happens, and over an episode sums to the potential's change only, so it gives no reason to end an episode
+/// early (by dropping the nut). Listing the square nut's square-to-the-peg headings but the one pointing
+/// away from the robot (where the hand must tilt 33 deg to hold the nut over the peg) pays for turning a
+/// handle that points away to a side.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingProgress {
+    /// Weight (< 0) of the squared yaw error.
+    pub k: f64,
+    /// World yaws of the handle, rad (pi: toward the robot's base); not empty.
+    pub headings: Vec<f64>,
+}
+
+impl HeadingProgress {
+    /// The potential of a nut of world yaw `nut_yaw`.
+    pub fn potential(&self, nut_yaw: f64) -> f64 {
+        self.k * nearest_heading_error(nut_yaw, &self.headings).powi(2)
+    }
+}
+
+/// The nut's yaw `yaw` less the nearest of `headings` (world yaws of the handle, rad), in [-pi, pi); 0
+/// for an empty list.
 pub fn nearest_heading_error(yaw: f64, headings: &[f64]) -> f64 {
     headings.iter().map(|h| symmetric_angle(yaw - h, std::f64::consts::TAU)).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(0.0)
+}
+
+impl LearnedSkill {
+    /// The shaping potential of the state (0 without one): the assembly's `heading_progress`. A stage adds its
+    /// change over each step to the reward.
+    pub fn potential(&self, q: &Quantities) -> f64 {
+        match (self, &q.objects) {
+            (LearnedSkill::Assemble(AssembleSkill { heading_progress: Some(h), .. }), Objects::Nut { nut_rpy, .. }) => h.potential(nut_rpy[2]),
+            _ => 0.0,
+        }
+    }
 }

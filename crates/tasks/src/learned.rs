@@ -4,7 +4,7 @@
 use crate::quantities::{Objects, Quantities};
 use crate::reward_geometry::{add, base_tilt, below, distance, held_xy, sq_errors, weighted};
 pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
-pub use crate::assembly_shaping::{nearest_heading_error, Approach, Clearance, HandleHeading};
+pub use crate::assembly_shaping::{nearest_heading_error, Approach, Clearance, HandleHeading, HeadingProgress};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -218,12 +218,10 @@ pub struct AssembleSkill {
     /// A cost on the handle's heading, added to the orientation term (our shaping; default none = Eq. 11).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub handle_heading: Option<HandleHeading>,
-    /// The handle's world yaws (rad; pi: toward the robot's base) that `k_orientation` and `success_yaw`
-    /// measure the nut's yaw from, the nearest counting (our extension; default none = every multiple of
-    /// `symmetry`). Leaving out the heading the arm cannot hold level over the peg (the square nut's handle
-    /// pointing away from the robot) makes turning away from it lower the cost all the way.
+    /// Potential-based shaping toward the handle headings the arm can hold level over the peg (our extension;
+    /// default none = Eq. 11).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub headings: Option<Vec<f64>>,
+    pub heading_progress: Option<HeadingProgress>,
 }
 
 impl AssembleSkill {
@@ -233,7 +231,7 @@ impl AssembleSkill {
     fn terms(&self, nut: &crate::quantities::Pose, nut_rpy: &[f64; 3], peg: &[f64; 3]) -> [f64; 5] {
         let target = add(peg, &self.offset);
         let e2 = sq_errors(&nut.pos, &target);
-        let dyaw = self.yaw_error(nut_rpy[2]);
+        let dyaw = symmetric_angle(nut_rpy[2], self.symmetry);
         let d = self.approach.map_or_else(|| distance(&e2), |a| a.distance(&nut.pos, peg, &target));
         let clear = self.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg));
         let tilt = self.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
@@ -241,10 +239,6 @@ impl AssembleSkill {
         [weighted(&self.k, &e2), self.k_orientation * dyaw * dyaw + heading, self.k_distance * d, tilt, clear]
     }
 
-    /// The nut's yaw error, rad: to the nearest of `headings`, or modulo `symmetry` without them.
-    pub fn yaw_error(&self, nut_yaw: f64) -> f64 {
-        self.headings.as_deref().map_or_else(|| symmetric_angle(nut_yaw, self.symmetry), |h| nearest_heading_error(nut_yaw, h))
-    }
 }
 
 fn default_symmetry() -> f64 {
@@ -309,8 +303,9 @@ impl LearnedSkill {
                     thr("approach.height/approach.radius", &[a.height, a.radius])?;
                     ok(s.k_distance < 0.0, "approach", "measures the k_distance term, which is 0")?;
                 }
-                if let Some(h) = &s.headings {
-                    ok(!h.is_empty() && h.iter().all(|y| y.is_finite()), "headings", "needs at least one finite yaw")?;
+                if let Some(h) = &s.heading_progress {
+                    ok(h.k.is_finite() && h.k < 0.0, "heading_progress.k", "must be finite and < 0")?;
+                    ok(!h.headings.is_empty() && h.headings.iter().all(|y| y.is_finite()), "heading_progress.headings", "needs at least one finite yaw")?;
                 }
                 if let Some(h) = &s.handle_heading {
                     ok(h.k.is_finite() && h.k < 0.0 && h.yaw.is_finite(), "handle_heading", "needs a finite k < 0 and a finite yaw")?;
@@ -405,7 +400,7 @@ impl LearnedSkill {
             LearnedSkill::Assemble(s) => {
                 let Objects::Nut { nut, nut_rpy, peg_pos, nut_vel, .. } = &q.objects else { return None };
                 let e2 = sq_errors(&nut.pos, &add(peg_pos, &s.offset));
-                let dyaw = s.yaw_error(nut_rpy[2]);
+                let dyaw = symmetric_angle(nut_rpy[2], s.symmetry);
                 let square = s.success_yaw.is_none_or(|max| dyaw.abs() < max);
                 let level = s.success_tilt.is_none_or(|max| up_axis_cosine(&nut.quat) > max.cos());
                 let still = s.success_speed.is_none_or(|max| nut_vel.iter().map(|v| v * v).sum::<f64>() < max * max);
