@@ -64,7 +64,7 @@ fn train_then_eval_produces_csv_plot_policy_and_json() {
     // Every reward term is named, and an episode's terms sum to its return.
     let text = std::fs::read_to_string(run_dir.join("reach/train.csv")).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    assert_eq!(header[13..], ["r_position", "r_distance", "r_tilt", "r_held_xy", "r_energy", "r_success_bonus", "r_object_lost", "r_potential"]);
+    assert_eq!(header[13..], ["r_position", "r_distance", "r_tilt", "r_held_xy", "r_energy", "r_success_bonus", "r_object_lost"]);
     for row in &rows {
         let f: Vec<f64> = row.split(',').map(|v| v.parse().unwrap()).collect();
         let terms: f64 = f[13..].iter().sum();

@@ -1,6 +1,7 @@
 //! Diagnostic: run a nut chain up to its assembly, then the assembly policy (the stage's exported policy, or
 //! the actor of its training checkpoint with `ckpt`), and print how each episode ended: the nut's offset
-//! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held.
+//! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held; last, the
+//! assemblies by the handle's heading at the hand-over (45 deg bins from the heading toward the robot).
 //! Usage: cargo run --release -p skillchain-pipeline --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
 //! (`v`: trace every step of the put as configured)
 use skillchain_pipeline::rollout::{run_learned, run_put, StageLimits};
@@ -89,6 +90,8 @@ fn main() {
     let mut env = TaskEnv::new(task, cfg.env.clone()).unwrap();
     let limits = StageLimits::of(&cfg.training);
     let (mut reached, mut ok) = (0, 0);
+    // [successes, hand-overs] by the handle's heading off the heading toward the robot, in 45 deg bins from -180.
+    let mut by_heading = [[0usize; 2]; 8];
     for e in 0..episodes {
         env.reset(5000 + e);
         if !common::reaches_stage(&mut env, stages, &mut policies, k, limits) {
@@ -96,14 +99,16 @@ fn main() {
         }
         reached += 1;
         let mut lost: Option<(usize, Vec<String>, [f64; 3])> = None;
-        {
+        let bin = {
             let q = env.quantities();
             let Objects::Nut { nut, nut_rpy, handle_pos, .. } = &q.objects else { panic!("nut task") };
             let world = [0, 1, 2].map(|i| q.ee.pos[i] - handle_pos[i]);
             let local = common::mm(skillchain_sim::math::mat_vec(&skillchain_sim::math::transpose(&skillchain_sim::math::quat_to_mat(&nut.quat)), &world));
             let heading = (handle_pos[1] - nut.pos[1]).atan2(handle_pos[0] - nut.pos[0]).to_degrees();
             println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}, wrist {:.2} rad, handle heading {heading:.0} deg (180: toward the robot), grip - handle in the nut frame {local:?} mm", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0), env.sim().arm_q()[6]);
-        }
+            let off_toward = (heading - 180.0 + 180.0).rem_euclid(360.0) - 180.0;
+            (((off_toward + 180.0) / 45.0) as usize).min(7)
+        };
         let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
             if lost.is_none() && !en.quantities().grasping {
                 let q = en.quantities();
@@ -116,6 +121,8 @@ fn main() {
             println!("  episode {e}: grasp lost at step {t}, nut at {pos:?} mm, nut contacts {contacts:?}");
         }
         ok += o.success as usize;
+        by_heading[bin][0] += o.success as usize;
+        by_heading[bin][1] += 1;
         let q = env.quantities();
         let Objects::Nut { nut, nut_rpy, peg_pos, .. } = &q.objects else { panic!("nut task") };
         let err = common::mm([0, 1, 2].map(|i| nut.pos[i] - peg_pos[i] - s.offset[i]));
@@ -133,6 +140,9 @@ fn main() {
         }
     }
     println!("{ok}/{reached} assembled");
+    for (i, [n, of]) in by_heading.iter().enumerate() {
+        println!("handle {:+4} to {:+4} deg off toward the robot: assembled {n}/{of}", i as i64 * 45 - 180, i as i64 * 45 - 135);
+    }
     for (label, n) in SEATED.lock().unwrap().iter() {
         println!("put {label}: seated {n}/{ok}");
     }

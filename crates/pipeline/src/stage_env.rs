@@ -57,13 +57,11 @@ pub struct StageEnv {
     step_terms: Vec<f64>,
     term_sums: Vec<f64>,
     last_terms: Vec<f64>,
-    /// The skill's shaping potential at the current state ([`skillchain_tasks::skills::LearnedSkill::potential`]).
-    potential: f64,
 }
 
-/// The terms every stage's reward adds to its skill's own: r_e (Eq. 9), the success bonus, the
-/// object-lost penalty and the change of the skill's shaping potential.
-const STAGE_TERMS: [&str; 4] = ["energy", "success_bonus", "object_lost", "potential"];
+/// The terms every stage's reward adds to its skill's own: r_e (Eq. 9), the success bonus and the
+/// object-lost penalty.
+const STAGE_TERMS: [&str; 3] = ["energy", "success_bonus", "object_lost"];
 
 impl StageEnv {
     /// Wraps `env` for `stage`. An empty pool means fresh randomised resets.
@@ -79,7 +77,7 @@ impl StageEnv {
             off_table_slack: training.off_table_slack, grasp_lost_limit: training.end_after_grasp_lost_steps,
             grasp_can_be_lost: false, ungrasped_steps: 0, t: 0, obs, action: vec![0.0; 8],
             current: EpisodeFacts::default(), last_episode: EpisodeFacts::default(), unstable_episodes: 0,
-            term_names: Vec::new(), step_terms: Vec::new(), term_sums: Vec::new(), last_terms: Vec::new(), potential: 0.0,
+            term_names: Vec::new(), step_terms: Vec::new(), term_sums: Vec::new(), last_terms: Vec::new(),
         }
         .with_terms()
     }
@@ -100,7 +98,7 @@ impl StageEnv {
         self.term_names.iter().zip(&self.last_terms).map(|(n, v)| ((*n).to_string(), *v)).collect()
     }
 
-    fn add_terms(&mut self, q: &skillchain_tasks::Quantities, stage_terms: [f64; 4]) {
+    fn add_terms(&mut self, q: &skillchain_tasks::Quantities, stage_terms: [f64; 3]) {
         let n = self.term_names.len() - STAGE_TERMS.len();
         if let Skill::Learned(l) = &self.stage.skill {
             l.terms(q, &mut self.step_terms[..n]);
@@ -153,13 +151,6 @@ impl StageEnv {
         self.ungrasped_steps >= self.grasp_lost_limit
     }
 
-    fn potential_of(&self, q: &skillchain_tasks::Quantities) -> f64 {
-        match &self.stage.skill {
-            Skill::Learned(l) => l.potential(q),
-            Skill::Scripted(_) => 0.0,
-        }
-    }
-
     fn end_episode(&mut self) {
         self.last_episode = self.current;
         self.last_terms.clone_from(&self.term_sums);
@@ -192,7 +183,6 @@ impl Env for StageEnv {
         let q = self.env.quantities();
         self.grasp_can_be_lost = self.grasp_lost_limit > 0 && self.stage.gripper == GripperMode::Closed && q.grasping;
         self.ungrasped_steps = 0;
-        self.potential = self.potential_of(&q);
         self.env.observe_into(&q, &mut self.obs);
         Ok(self.obs.clone())
     }
@@ -221,10 +211,8 @@ impl Env for StageEnv {
         let lost = (self.end_when_object_off_table && self.env.object_off_table(self.off_table_slack)) || self.grasp_lost(q.grasping);
         let energy = energy_reward(self.energy_weight, &q);
         let penalty = if lost { self.lost_penalty(task_reward + energy) } else { 0.0 };
-        let potential = self.potential_of(&q);
-        let progress = potential - std::mem::replace(&mut self.potential, potential);
-        let reward = task_reward + energy + bonus + penalty + progress;
-        self.add_terms(&q, [energy, bonus, penalty, progress]);
+        let reward = task_reward + energy + bonus + penalty;
+        self.add_terms(&q, [energy, bonus, penalty]);
         self.env.observe_into(&q, &mut self.obs);
         self.current.success = success && !lost;
         self.current.object_lost = lost;

@@ -1,10 +1,8 @@
 //! Our shaping of the assembly's reward (none of it in the paper's Eq. 11): the clearance cost and the
 //! linear distance term measured over the peg's top, which both steer the nut up over the peg and down
-//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); the
-//! handle's heading; and the headings the orientation term measures the yaw from.
-use crate::learned::{AssembleSkill, LearnedSkill};
-use crate::quantities::{Objects, Quantities};
-use crate::reward_geometry::{distance, sq_errors, symmetric_angle};
+//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); and the
+//! handle's heading.
+use crate::reward_geometry::{distance, sq_errors};
 use serde::{Deserialize, Serialize};
 
 /// Clearance shaping of the assembly: while the nut's centre is farther than `radius` from the peg's axis
@@ -83,45 +81,5 @@ impl HandleHeading {
     /// The heading term for a nut of world yaw `nut_yaw`.
     pub fn reward(&self, nut_yaw: f64) -> f64 {
         self.k * (1.0 - (nut_yaw - self.yaw).cos())
-    }
-}
-
-/// Potential-based shaping of the assembly toward the handle headings the arm can hold level over the peg:
-/// the potential is `k * dyaw^2`, dyaw the nut's yaw less the nearest of `headings`, and each step's reward
-/// adds the potential's change over the step. It pays for turning toward a listed heading while the turn
-/// happens, and over an episode sums to the potential's change only, so it gives no reason to end an episode
-/// early (by dropping the nut). Listing the square nut's square-to-the-peg headings but the one pointing
-/// away from the robot (where the hand must tilt 33 deg to hold the nut over the peg) pays for turning a
-/// handle that points away to a side.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HeadingProgress {
-    /// Weight (< 0) of the squared yaw error.
-    pub k: f64,
-    /// World yaws of the handle, rad (pi: toward the robot's base); not empty.
-    pub headings: Vec<f64>,
-}
-
-impl HeadingProgress {
-    /// The potential of a nut of world yaw `nut_yaw`.
-    pub fn potential(&self, nut_yaw: f64) -> f64 {
-        self.k * nearest_heading_error(nut_yaw, &self.headings).powi(2)
-    }
-}
-
-/// The nut's yaw `yaw` less the nearest of `headings` (world yaws of the handle, rad), in [-pi, pi); 0
-/// for an empty list.
-pub fn nearest_heading_error(yaw: f64, headings: &[f64]) -> f64 {
-    headings.iter().map(|h| symmetric_angle(yaw - h, std::f64::consts::TAU)).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(0.0)
-}
-
-impl LearnedSkill {
-    /// The shaping potential of the state (0 without one): the assembly's `heading_progress`. A stage adds its
-    /// change over each step to the reward.
-    pub fn potential(&self, q: &Quantities) -> f64 {
-        match (self, &q.objects) {
-            (LearnedSkill::Assemble(AssembleSkill { heading_progress: Some(h), .. }), Objects::Nut { nut_rpy, .. }) => h.potential(nut_rpy[2]),
-            _ => 0.0,
-        }
     }
 }

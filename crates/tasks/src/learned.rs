@@ -4,7 +4,7 @@
 use crate::quantities::{Objects, Quantities};
 use crate::reward_geometry::{add, base_tilt, below, distance, held_xy, sq_errors, weighted};
 pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
-pub use crate::assembly_shaping::{nearest_heading_error, Approach, Clearance, HandleHeading, HeadingProgress};
+pub use crate::assembly_shaping::{Approach, Clearance, HandleHeading};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -218,10 +218,6 @@ pub struct AssembleSkill {
     /// A cost on the handle's heading, added to the orientation term (our shaping; default none = Eq. 11).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub handle_heading: Option<HandleHeading>,
-    /// Potential-based shaping toward the handle headings the arm can hold level over the peg (our extension;
-    /// default none = Eq. 11).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_progress: Option<HeadingProgress>,
 }
 
 impl AssembleSkill {
@@ -238,7 +234,6 @@ impl AssembleSkill {
         let heading = self.handle_heading.map_or(0.0, |h| h.reward(nut_rpy[2]));
         [weighted(&self.k, &e2), self.k_orientation * dyaw * dyaw + heading, self.k_distance * d, tilt, clear]
     }
-
 }
 
 fn default_symmetry() -> f64 {
@@ -302,10 +297,6 @@ impl LearnedSkill {
                 if let Some(a) = &s.approach {
                     thr("approach.height/approach.radius", &[a.height, a.radius])?;
                     ok(s.k_distance < 0.0, "approach", "measures the k_distance term, which is 0")?;
-                }
-                if let Some(h) = &s.heading_progress {
-                    ok(h.k.is_finite() && h.k < 0.0, "heading_progress.k", "must be finite and < 0")?;
-                    ok(!h.headings.is_empty() && h.headings.iter().all(|y| y.is_finite()), "heading_progress.headings", "needs at least one finite yaw")?;
                 }
                 if let Some(h) = &s.handle_heading {
                     ok(h.k.is_finite() && h.k < 0.0 && h.yaw.is_finite(), "handle_heading", "needs a finite k < 0 and a finite yaw")?;

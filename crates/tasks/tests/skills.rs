@@ -6,7 +6,7 @@ use approx::assert_relative_eq;
 use common::{door_q, ee, nut_q, skill, stack_q};
 use skillchain_tasks::chains::default_chain;
 use skillchain_tasks::quantities::{Objects, Pose, Quantities};
-use skillchain_tasks::skills::{energy_reward, AlignHold, evaluate, fingers_across_turn, nearest_heading_error, put_success, LearnedSkill, OrientSkill, ScriptedSkill, Skill};
+use skillchain_tasks::skills::{energy_reward, AlignHold, evaluate, fingers_across_turn, put_success, LearnedSkill, OrientSkill, ScriptedSkill, Skill};
 use skillchain_tasks::TaskKind;
 use std::f64::consts::PI;
 
@@ -302,37 +302,6 @@ fn assembly_handle_heading_costs_the_handle_pointing_away_from_its_yaw() {
         x.handle_heading = Some(HandleHeading { k: 0.0, ..h });
     }
     assert!(s.validate().unwrap_err().contains("handle_heading"));
-}
-
-#[test]
-fn assembly_heading_progress_is_a_potential_from_the_nearest_listed_heading() {
-    use skillchain_tasks::skills::HeadingProgress;
-    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-    let allowed = vec![FRAC_PI_2, PI, -FRAC_PI_2];
-    // Away from the robot (yaw 0) is a quarter turn from either side; 30 deg off it, 60 deg from the nearer side.
-    assert_relative_eq!(nearest_heading_error(0.0, &allowed).abs(), FRAC_PI_2, epsilon = 1e-12);
-    assert_relative_eq!(nearest_heading_error(PI / 6.0, &allowed), -PI / 3.0, epsilon = 1e-12);
-    assert_relative_eq!(nearest_heading_error(-3.0, &allowed), PI - 3.0, epsilon = 1e-12);
-    assert_relative_eq!(nearest_heading_error(3.0 * FRAC_PI_4, &allowed).abs(), FRAC_PI_4, epsilon = 1e-12);
-    // In the skill: the potential is k dyaw^2 from the nearest listed heading; the reward itself is unchanged
-    // (the stage adds the potential's change), so a nut at the peg's origin pointing away still costs nothing.
-    let mut s = skill(TaskKind::NutSquare, "assemble");
-    let at_peg = |yaw| nut_q([0.0; 3], [0.23, 0.10, 0.85], yaw);
-    let Skill::Learned(l) = &mut s else { panic!("learned") };
-    assert_eq!(l.potential(&at_peg(0.0)), 0.0, "no potential without heading_progress");
-    let LearnedSkill::Assemble(x) = l else { panic!("assemble") };
-    x.heading_progress = Some(HeadingProgress { k: -4.0, headings: allowed.clone() });
-    assert_relative_eq!(l.potential(&at_peg(0.0)), -4.0 * FRAC_PI_2 * FRAC_PI_2, epsilon = 1e-9);
-    assert_relative_eq!(l.potential(&at_peg(PI / 6.0)), -4.0 * (PI / 3.0).powi(2), epsilon = 1e-9);
-    assert_eq!(l.potential(&at_peg(PI)), 0.0);
-    assert_eq!(evaluate(&s, &at_peg(0.0)).unwrap(), (0.0, true));
-    assert!(s.validate().is_ok());
-    for (bad, field) in [(HeadingProgress { k: 0.0, headings: allowed.clone() }, "heading_progress.k"), (HeadingProgress { k: -1.0, headings: vec![] }, "heading_progress.headings"), (HeadingProgress { k: -1.0, headings: vec![f64::NAN] }, "heading_progress.headings")] {
-        if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
-            x.heading_progress = Some(bad);
-        }
-        assert!(s.validate().unwrap_err().contains(field), "{field}");
-    }
 }
 
 #[test]
