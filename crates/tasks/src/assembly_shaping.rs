@@ -1,7 +1,6 @@
 //! Our shaping of the assembly's reward (none of it in the paper's Eq. 11): the clearance cost and the
 //! linear distance term measured over the peg's top, which both steer the nut up over the peg and down
-//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side); and the
-//! handle's heading.
+//! around it instead of along Eq. 11's straight line to the peg's origin (into the peg's side).
 use crate::reward_geometry::{distance, sq_errors};
 use serde::{Deserialize, Serialize};
 
@@ -61,25 +60,5 @@ impl Approach {
         }
         let via = [peg[0], peg[1], peg[2] + self.height];
         distance(&sq_errors(nut, &via)) + distance(&sq_errors(&via, target))
-    }
-}
-
-/// The heading of the nut's handle: the reward adds `k * (1 - cos(psi - yaw))`, psi the nut's yaw, i.e. the
-/// direction in the table's plane from the ring's centre to its handle (the handle lies on the nut's +x
-/// axis). A hand that holds the handle on the ring's side nearer the robot reaches the far peg with the
-/// hand less tilted, and the ring can hang level about the fingers' axis as the hand pitches.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HandleHeading {
-    /// Weight (< 0) of `1 - cos` of the heading error: 0 at `yaw`, `2 k` pointing the other way.
-    pub k: f64,
-    /// World yaw the handle should point along, rad (pi: along -x, toward the robot's base).
-    pub yaw: f64,
-}
-
-impl HandleHeading {
-    /// The heading term for a nut of world yaw `nut_yaw`.
-    pub fn reward(&self, nut_yaw: f64) -> f64 {
-        self.k * (1.0 - (nut_yaw - self.yaw).cos())
     }
 }

@@ -4,7 +4,7 @@
 use crate::quantities::{Objects, Quantities};
 use crate::reward_geometry::{add, base_tilt, below, distance, held_xy, sq_errors, weighted};
 pub use crate::reward_geometry::{align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine};
-pub use crate::assembly_shaping::{Approach, Clearance, HandleHeading};
+pub use crate::assembly_shaping::{Approach, Clearance};
 use crate::skills::ok;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -215,15 +215,12 @@ pub struct AssembleSkill {
     /// straight line (our shaping; default none = the straight line to Eq. 11's target).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub approach: Option<Approach>,
-    /// A cost on the handle's heading, added to the orientation term (our shaping; default none = Eq. 11).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub handle_heading: Option<HandleHeading>,
 }
 
 impl AssembleSkill {
     /// The reward's terms for a nut at `nut` (orientation `nut_rpy`) and a peg whose origin is `peg`, in
-    /// [`LearnedSkill::term_names`]' order: Eq. 11's quadratic, orientation (the yaw modulo `symmetry` and the
-    /// handle's heading), distance, tilt, clearance.
+    /// [`LearnedSkill::term_names`]' order: Eq. 11's quadratic, orientation (the yaw modulo `symmetry`),
+    /// distance, tilt, clearance.
     fn terms(&self, nut: &crate::quantities::Pose, nut_rpy: &[f64; 3], peg: &[f64; 3]) -> [f64; 5] {
         let target = add(peg, &self.offset);
         let e2 = sq_errors(&nut.pos, &target);
@@ -231,8 +228,7 @@ impl AssembleSkill {
         let d = self.approach.map_or_else(|| distance(&e2), |a| a.distance(&nut.pos, peg, &target));
         let clear = self.clearance.map_or(0.0, |c| c.reward(&nut.pos, peg));
         let tilt = self.k_tilt * (1.0 - up_axis_cosine(&nut.quat));
-        let heading = self.handle_heading.map_or(0.0, |h| h.reward(nut_rpy[2]));
-        [weighted(&self.k, &e2), self.k_orientation * dyaw * dyaw + heading, self.k_distance * d, tilt, clear]
+        [weighted(&self.k, &e2), self.k_orientation * dyaw * dyaw, self.k_distance * d, tilt, clear]
     }
 }
 
@@ -297,9 +293,6 @@ impl LearnedSkill {
                 if let Some(a) = &s.approach {
                     thr("approach.height/approach.radius", &[a.height, a.radius])?;
                     ok(s.k_distance < 0.0, "approach", "measures the k_distance term, which is 0")?;
-                }
-                if let Some(h) = &s.handle_heading {
-                    ok(h.k.is_finite() && h.k < 0.0 && h.yaw.is_finite(), "handle_heading", "needs a finite k < 0 and a finite yaw")?;
                 }
                 ok(s.offset.iter().all(|x| x.is_finite()), "offset", "must be finite")
             }

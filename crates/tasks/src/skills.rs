@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::end_to_end::StagedReward;
 pub use crate::learned::{
     align_errors_sq, energy_reward, reach_point, symmetric_angle, tool_down_cosine, up_axis_cosine, AlignHold, AlignSkill, AngleSkill,
-    Approach, AssembleSkill, Clearance, DoorAngle, HandleHeading, LearnedSkill, ReachSkill, ReachTarget,
+    Approach, AssembleSkill, Clearance, DoorAngle, LearnedSkill, ReachSkill, ReachTarget,
 };
 pub use crate::scripted::{
     fingers_across_turn, pivot_in_grasp, put_success, GraspSkill, OrientSkill, PutCheck, PutSkill, RealignSkill, RecentreSkill,

@@ -282,29 +282,6 @@ fn assembly_approach_measures_the_distance_term_over_the_peg_top() {
 }
 
 #[test]
-fn assembly_handle_heading_costs_the_handle_pointing_away_from_its_yaw() {
-    use skillchain_tasks::skills::HandleHeading;
-    let h = HandleHeading { k: -0.5, yaw: std::f64::consts::PI };
-    assert_relative_eq!(h.reward(std::f64::consts::PI), 0.0, epsilon = 1e-12);
-    assert_relative_eq!(h.reward(-std::f64::consts::PI), 0.0, epsilon = 1e-12);
-    assert_relative_eq!(h.reward(0.0), -1.0, epsilon = 1e-12);
-    assert_relative_eq!(h.reward(std::f64::consts::FRAC_PI_2), -0.5, epsilon = 1e-12);
-    // In the skill it joins the orientation term: a nut at the peg's origin, its handle along +y (yaw pi/2,
-    // a quarter turn: no yaw error modulo pi/2), costs only the heading.
-    let mut s = skill(TaskKind::NutSquare, "assemble");
-    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
-        x.k_orientation = -1.0;
-        x.handle_heading = Some(h);
-    }
-    let (r, _) = evaluate(&s, &nut_q([0.0; 3], [0.23, 0.10, 0.85], std::f64::consts::FRAC_PI_2)).unwrap();
-    assert_relative_eq!(r, -0.5, epsilon = 1e-9);
-    if let Skill::Learned(LearnedSkill::Assemble(x)) = &mut s {
-        x.handle_heading = Some(HandleHeading { k: 0.0, ..h });
-    }
-    assert!(s.validate().unwrap_err().contains("handle_heading"));
-}
-
-#[test]
 fn hand_over_facts_measure_the_end_state_against_the_stage_target() {
     use skillchain_tasks::diagnose::facts;
     let s = skill(TaskKind::NutRound, "assemble");

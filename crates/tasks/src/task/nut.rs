@@ -133,7 +133,7 @@ pub(super) fn placed_object(objects: &Objects) -> (Pose, [f64; 3]) {
 fn default_chain(shape: NutShape) -> Vec<StageConfig> {
     use GripperMode::{Closed, Open};
     let symmetry = if shape == NutShape::Square { PI / 2.0 } else { 2.0 * PI };
-    let assemble = AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None, clearance: None, approach: None, handle_heading: None };
+    let assemble = AssembleSkill { k: REACH_K, success_sq: REACH_SUCCESS, offset: [0.0; 3], k_orientation: 0.0, symmetry, k_distance: 0.0, success_yaw: None, k_tilt: 0.0, success_tilt: None, success_speed: None, clearance: None, approach: None };
     vec![
         // "Above the nut handle": 10 cm over it.
         learned("reach-above", reach(ReachTarget::NutHandle, [0.0, 0.0, 0.1], REACH_K, REACH_SUCCESS, false), Open, 2000),
