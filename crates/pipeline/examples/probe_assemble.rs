@@ -106,7 +106,8 @@ fn main() {
             let local = common::mm(skillchain_sim::math::mat_vec(&skillchain_sim::math::transpose(&skillchain_sim::math::quat_to_mat(&nut.quat)), &world));
             let heading = (handle_pos[1] - nut.pos[1]).atan2(handle_pos[0] - nut.pos[0]).to_degrees();
             println!("  episode {e}: roll/pitch at hand-over to the assembly {:?}, wrist {:.2} rad, handle heading {heading:.0} deg (180: toward the robot), grip - handle in the nut frame {local:?} mm", [nut_rpy[0], nut_rpy[1]].map(|v| (v * 100.0).round() / 100.0), env.sim().arm_q()[6]);
-            let off_toward = (heading - 180.0 + 180.0).rem_euclid(360.0) - 180.0;
+            // The heading less the one toward the robot (180 deg), in [-180, 180).
+            let off_toward = heading.rem_euclid(360.0) - 180.0;
             (((off_toward + 180.0) / 45.0) as usize).min(7)
         };
         let o = run_learned(&mut env, &stages[k], &mut policy, StageLimits { stop_on_success: true, ..limits }, &mut |en, t| {
