@@ -1,5 +1,5 @@
 //! Diagnostic: decode a GIF written by `skillchain render` and save frame N (composited) as a PNG.
-//! Usage: cargo run --release -p skillchain-pipeline --example gif_frame -- in.gif N out.png
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example gif_frame -- in.gif N out.png
 use plotters::prelude::*;
 
 fn main() {

@@ -2,7 +2,7 @@
 //! the actor of its training checkpoint with `ckpt`), and print how each episode ended: the nut's offset
 //! from the assembly target, its yaw error modulo the hole's symmetry, and whether it is still held; last, the
 //! assemblies by the handle's heading at the hand-over (45 deg bins from the heading toward the robot).
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_assemble -- <run-dir> <task> <episodes> [ckpt|final] [v]
 //! (`v`: trace every step of the put as configured)
 use skillchain_pipeline::rollout::{run_learned, run_put, StageLimits};
 use skillchain_pipeline::store::{load_policies, stage_dir};

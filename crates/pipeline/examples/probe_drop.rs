@@ -1,6 +1,6 @@
 //! Diagnostic: drop a free nut from above its peg, or cube A from above cube B (no gripper), and report how
 //! often it seats / stays stacked, by drop height and xy offset.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_drop -- <nut-square|nut-round|stack> [yaw]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_drop -- <nut-square|nut-round|stack> [yaw]
 //! [tilt] (`yaw`: largest nut yaw off a multiple of pi/2, rad, or `any`; `tilt`: nut tilt about its x axis, rad)
 use skillchain_tasks::task::ObjectHandles;
 use skillchain_tasks::quantities::Objects;

@@ -1,6 +1,6 @@
 //! Diagnostic: run a chain up to its grasp, then each grasp variant followed by the next learned stage (the
 //! run's exported policy), and count how often that stage succeeds and keeps hold of the object.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_grasp -- <run-dir> <task> <episodes>
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_grasp -- <run-dir> <task> <episodes>
 use skillchain_pipeline::rollout::{run_learned, run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::{GraspSkill, ScriptedSkill, Skill};

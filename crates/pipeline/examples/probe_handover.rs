@@ -1,7 +1,7 @@
 //! Diagnostic: run a whole chain from fresh resets and print, at every stage's hand-over, the grip site's
 //! speed (m/s, from the arm's Jacobian), a reach's error to its target (mm) and the first stage that failed; then the speed histogram of the
 //! chosen stage's hand-overs split by whether the chain went on to succeed.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_handover -- <run-dir> <task> <stage> <episodes> [config]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_handover -- <run-dir> <task> <stage> <episodes> [config]
 use skillchain_pipeline::config::RunConfig;
 use skillchain_pipeline::rollout::{run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;

@@ -1,7 +1,7 @@
 //! Diagnostic: run the stages before `stage` from fresh resets. Reports, for the first episodes, the tool
 //! orientation at the hand-over to the grasp; for successful hand-overs, whether an object is (or within 5
 //! held steps goes) off the table; for failed stack and nut grasps, the hand-over state and what the grasp did.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_pool -- <run-dir> <task> <stage> <episodes>
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_pool -- <run-dir> <task> <stage> <episodes>
 use skillchain_pipeline::rollout::{run_chain, run_grasp, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;

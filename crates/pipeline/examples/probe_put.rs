@@ -1,6 +1,6 @@
 //! Diagnostic: run a stack chain up to the put, then try several put variants from the same hand-over state
 //! (restored from a snapshot) and count how often each stacks cube A on B.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_put -- <policies-dir> <episodes> [v | vv [k]]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_put -- <policies-dir> <episodes> [v | vv [k]]
 //! (`v`: print where cube A ended after each variant; `vv [k]`: also trace every step of variant k, default 0)
 use skillchain_pipeline::rollout::{run_put, StageLimits};
 use skillchain_pipeline::store::load_policies;

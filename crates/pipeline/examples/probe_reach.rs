@@ -2,7 +2,7 @@
 //! at a limit), then the stage for its full horizon, and print the
 //! final per-axis errors (m) to its target and whether the object is still held, with the error (mm) it
 //! started from and, for the stack, the cubes' distance and the fingers' angle to the line between them.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_reach -- <run-dir> <task> [stage] [episodes]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_reach -- <run-dir> <task> [stage] [episodes]
 use skillchain_pipeline::rollout::{run_learned, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::{LearnedSkill, Skill};

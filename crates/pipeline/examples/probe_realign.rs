@@ -1,7 +1,7 @@
 //! Diagnostic: episodes whose learned align fails, and what the scripted stage after it (the realign) makes
 //! of them: the hand's roll/pitch/yaw and the nut's yaw, the align errors and the joints at a limit before
 //! and after.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_realign -- <run-dir> <task> [episodes]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_realign -- <run-dir> <task> [episodes]
 use skillchain_pipeline::rollout::{run_stage, StageLimits};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::quantities::Objects;

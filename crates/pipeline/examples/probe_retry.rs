@@ -1,7 +1,7 @@
 //! Diagnostic: run a chain whose stages may send it back (`retry`) and, for every episode that retried,
 //! print where the object was when the retry began (and its tilt when the first put began) and which stage
 //! failed on the last pass.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_retry -- <policies-dir> <config.toml> <task> <episodes>
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_retry -- <policies-dir> <config.toml> <task> <episodes>
 use skillchain_pipeline::eval::eval_seed;
 use skillchain_pipeline::rollout::{run_chain, StageLimits};
 use skillchain_pipeline::store::load_policies;

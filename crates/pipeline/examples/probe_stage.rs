@@ -1,6 +1,6 @@
 //! Diagnostic: success rate of the first learned stage of a run from fresh resets, acting with the policy's
 //! mean (deterministic) or sampling from it, stopping at success as a chain does.
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_stage -- <run-dir> <task> <stage> <episodes> [stoch]
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_stage -- <run-dir> <task> <stage> <episodes> [stoch]
 use skillchain_pipeline::rollout::{gripper_channel, GRIPPER};
 use skillchain_pipeline::store::load_policies;
 use skillchain_tasks::skills::evaluate;

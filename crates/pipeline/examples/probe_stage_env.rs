@@ -1,6 +1,6 @@
 //! Diagnostic: build a stage's start pool as training does, run the stage's policy (sampling) in its stage
 //! env, and print how each episode ended (reward of the last step, lost object, cube positions).
-//! Usage: cargo run --release -p skillchain-pipeline --example probe_stage_env -- <run-dir> <task> <stage> <episodes>
+//! Usage: cargo run --release -p skillchain-pipeline --features probes --example probe_stage_env -- <run-dir> <task> <stage> <episodes>
 use skillchain_pipeline::rollout::StageLimits;
 use skillchain_pipeline::stage_env::StageEnv;
 use skillchain_pipeline::start_states::{build_pool, PoolSpec};
