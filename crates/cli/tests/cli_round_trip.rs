@@ -301,19 +301,22 @@ fn a_run_resumed_into_selection_considers_the_actor_it_starts_from() {
 }
 
 #[test]
-fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
+fn start_pool_refresh_and_balance_change_the_starts_and_resume_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
     // The reach hands over at once (every state is in its box); the second reach trains from its pool of 3
-    // states, rebuilt every 2 episodes from a fresh reset stream when refreshing.
+    // states, rebuilt every 2 episodes from a fresh reset stream when refreshing, or drawn toward the cube
+    // headings it fails when balancing (64 bins: the cubes' yaw spans 0.25 rad).
     let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 6\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"base-block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
-    let config = |refresh: usize| {
-        let training = format!("start_pool_size = 3\nstart_pool_refresh_episodes = {refresh}");
+    let config = |name: &str, extra: &str| {
+        let training = format!("start_pool_size = 3\n{extra}");
         let text = TINY.replacen("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]", 1).replace("early_stop_window = 50", &training) + later;
-        let path = tmp.path().join(format!("refresh_{refresh}.toml"));
+        let path = tmp.path().join(format!("{name}.toml"));
         std::fs::write(&path, text).unwrap();
         path.to_string_lossy().to_string()
     };
-    let (fixed, refreshed) = (config(0), config(2));
+    let fixed = config("fixed", "");
+    let refreshed = config("refreshed", "start_pool_refresh_episodes = 2");
+    let balanced = config("balanced", "start_balance = { bins = 64, share = 1.0, rate = 0.5 }");
     let run_stage = |stage: &str, config: &str, dir: &Path, episodes: &str, resume: bool| {
         let out = dir.to_string_lossy();
         let mut args = vec!["train", "stack", "--stage", stage, "--config", config, "--out", &out, "--seed", "5", "--episodes", episodes];
@@ -327,19 +330,31 @@ fn start_pool_refresh_changes_the_starts_and_resumes_bit_for_bit() {
         let text = std::fs::read_to_string(dir.join("reach-again/train.csv")).unwrap();
         text.lines().skip(1).map(without_wall_clock).collect()
     };
-    let (plain, whole, split) = (tmp.path().join("plain"), tmp.path().join("whole"), tmp.path().join("split"));
+    let dir = |name: &str| tmp.path().join(name);
+    let (plain, whole, split, balanced_whole, balanced_split) = (dir("plain"), dir("whole"), dir("split"), dir("bw"), dir("bs"));
     let stage_run = |config: &str, dir: &Path, episodes: &str, resume: bool| run_stage("reach-again", config, dir, episodes, resume);
-    for dir in [&plain, &whole, &split] {
+    for dir in [&plain, &whole, &split, &balanced_whole, &balanced_split] {
         run_stage("reach", &fixed, dir, "2", false);
     }
     stage_run(&fixed, &plain, "6", false);
     stage_run(&refreshed, &whole, "6", false);
     stage_run(&refreshed, &split, "4", false);
     stage_run(&refreshed, &split, "6", true);
+    stage_run(&balanced, &balanced_whole, "12", false);
+    stage_run(&balanced, &balanced_split, "4", false);
+    stage_run(&balanced, &balanced_split, "12", true);
     let (plain_rows, whole_rows) = (rows(&plain), rows(&whole));
     assert_eq!(plain_rows[..2], whole_rows[..2], "the first pool is the same");
     assert_ne!(plain_rows[2..], whole_rows[2..], "refreshed pools start elsewhere");
     assert_eq!(whole_rows, rows(&split), "a resumed run refreshes as the uninterrupted one");
+    assert_ne!(plain_rows, rows(&balanced_whole), "balanced starts are drawn otherwise");
+    assert!(balanced_split.join("reach-again/checkpoint/start_balance.json").exists(), "the rates are checkpointed");
+    assert_eq!(rows(&balanced_whole), rows(&balanced_split), "a resumed run balances as the uninterrupted one");
+    // A checkpoint whose rates are missing resumes, saying that the run now differs.
+    std::fs::remove_file(balanced_whole.join("reach-again/checkpoint/start_balance.json")).unwrap();
+    let out = balanced_whole.to_string_lossy();
+    let (ok, _, stderr) = run(&["train", "stack", "--stage", "reach-again", "--config", &balanced, "--out", &out, "--seed", "5", "--episodes", "14", "--resume"]);
+    assert!(ok && stderr.contains("no start-balance rates saved"), "{stderr}");
 }
 
 #[test]

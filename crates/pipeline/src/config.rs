@@ -54,6 +54,11 @@ pub struct TrainingConfig {
     /// 0 keeps it for the whole run (default 0). A stage trained on 200 fixed states can reach 98 % on them
     /// and far less on new ones (round-nut assembly: 98 % training, 82 % in the 4 x 500 evaluation).
     pub start_pool_refresh_episodes: usize,
+    /// Draw a share of the episodes' start states toward the headings of the carried object the stage still
+    /// fails (`start_balance::StartBalance`: `{ bins, share, rate }`; our extension; default absent =
+    /// uniform over the pool, as in the paper). A first stage, which starts from fresh resets, ignores it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start_balance: Option<crate::start_balance::StartBalance>,
     /// Write a checkpoint (and the CSV and plot) every this many episodes (default 20).
     pub checkpoint_every_episodes: usize,
     /// ... but only once at least this many environment steps have passed since the last one (default 0 =
@@ -113,6 +118,7 @@ impl Default for TrainingConfig {
             start_pool_size: 200,
             start_pool_max_attempts_per_state: 20,
             start_pool_refresh_episodes: 0,
+            start_balance: None,
             checkpoint_every_episodes: 20,
             checkpoint_min_env_steps: 0,
             early_stop_success: None,
@@ -290,6 +296,9 @@ impl RunConfig {
         }
         if t.start_pool_size == 0 || t.start_pool_max_attempts_per_state == 0 {
             return Err(invalid("training.start_pool_size", "pool size and attempts must be at least 1"));
+        }
+        if let Some(reason) = t.start_balance.as_ref().and_then(|b| b.validate().err()) {
+            return Err(invalid("training.start_balance", reason));
         }
         if t.checkpoint_every_episodes == 0 {
             return Err(invalid("training.checkpoint_every_episodes", "must be at least 1"));

@@ -12,6 +12,7 @@ pub mod rollout;
 pub mod selection;
 pub mod stage_env;
 pub mod stage_request;
+pub mod start_balance;
 pub mod start_states;
 pub mod store;
 pub mod train;

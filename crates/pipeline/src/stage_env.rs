@@ -3,6 +3,7 @@
 //! physics blow-ups as truncations.
 use crate::config::TrainingConfig;
 use crate::rollout::{gripper_channel, policy_action_dim, GRIPPER};
+use crate::start_balance::StartBalancer;
 use crate::start_states::StartPool;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -29,6 +30,8 @@ pub struct StageEnv {
     env: TaskEnv,
     stage: StageConfig,
     pool: StartPool,
+    /// Start states drawn toward failing headings (`training.start_balance`), if on.
+    balancer: Option<StartBalancer>,
     horizon: usize,
     terminate_on_success: bool,
     energy_weight: f64,
@@ -70,7 +73,7 @@ impl StageEnv {
         let horizon = stage.horizon.unwrap_or(training.horizon);
         let terminate_on_success = stage.terminate_on_success.unwrap_or(training.terminate_on_success);
         Self {
-            env, stage, pool, horizon, terminate_on_success,
+            env, stage, pool, balancer: training.start_balance.map(StartBalancer::new), horizon, terminate_on_success,
             energy_weight: training.energy_weight, success_bonus: training.success_bonus,
             end_when_object_off_table: training.end_when_object_off_table, object_lost_penalty: training.object_lost_penalty,
             object_lost_costs_to_horizon: training.object_lost_costs_to_horizon,
@@ -80,6 +83,33 @@ impl StageEnv {
             term_names: Vec::new(), step_terms: Vec::new(), term_sums: Vec::new(), last_terms: Vec::new(),
         }
         .with_terms()
+        .with_balanced_pool()
+    }
+
+    fn with_balanced_pool(mut self) -> Self {
+        self.bin_pool();
+        self
+    }
+
+    /// Bins the pool's states by the carried object's bearing (a state without one counts as bearing 0).
+    fn bin_pool(&mut self) {
+        let Some(balancer) = self.balancer.as_mut() else { return };
+        let mut bearings = Vec::with_capacity(self.pool.states.len());
+        for state in &self.pool.states {
+            let bearing = self.env.restore(state).ok().and_then(|()| self.env.quantities().object_bearing());
+            bearings.push(bearing.unwrap_or(0.0));
+        }
+        balancer.assign(&bearings);
+    }
+
+    /// The balancer's state, to checkpoint with the trainer (`None` when balancing is off).
+    pub fn balancer(&self) -> Option<&StartBalancer> {
+        self.balancer.as_ref()
+    }
+
+    /// Mutable access to the balancer (to restore it on resume).
+    pub fn balancer_mut(&mut self) -> Option<&mut StartBalancer> {
+        self.balancer.as_mut()
     }
 
     fn with_terms(mut self) -> Self {
@@ -112,6 +142,7 @@ impl StageEnv {
     /// Replaces the start-state pool (refresh).
     pub fn set_pool(&mut self, pool: StartPool) {
         self.pool = pool;
+        self.bin_pool();
     }
 
     /// Facts of the episode so far.
@@ -154,6 +185,9 @@ impl StageEnv {
     fn end_episode(&mut self) {
         self.last_episode = self.current;
         self.last_terms.clone_from(&self.term_sums);
+        if let Some(b) = self.balancer.as_mut() {
+            b.record(self.current.success);
+        }
     }
 }
 
@@ -174,7 +208,12 @@ impl Env for StageEnv {
         if self.pool.states.is_empty() {
             self.env.reset(seed);
         } else {
-            let i = ChaCha8Rng::seed_from_u64(seed).gen_range(0..self.pool.states.len());
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let n = self.pool.states.len();
+            let i = match self.balancer.as_mut() {
+                Some(b) => b.pick(&mut rng, n),
+                None => rng.gen_range(0..n),
+            };
             self.env.restore(&self.pool.states[i])?;
         }
         self.t = 0;

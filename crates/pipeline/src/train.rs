@@ -6,6 +6,7 @@ use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
 use crate::selection::Selection;
+use crate::start_balance::BALANCE_FILE;
 use crate::store::{stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{Env, Policy, Trainer};
@@ -127,6 +128,7 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         rows.truncate(trainer.episodes() as usize);
         let refreshed = trainer.episodes() as usize / t.start_pool_refresh_episodes.max(1) * t.start_pool_refresh_episodes;
         refresh_pool(req, &mut senv, seed, refreshed)?;
+        restore_balance(&mut senv, &ckpt, trainer.episodes());
         tracing::info!(stage = %stage.name, episodes = trainer.episodes(), "resumed from checkpoint");
         (trainer, rows)
     } else {
@@ -170,13 +172,13 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
         }
         if checkpoint_due(t, episodes, trainer.env_steps() - saved_at_steps) {
             let clock = Instant::now();
-            save_progress(&mut trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+            save_progress(&mut trainer, &senv, &ckpt, &csv, &rows, &dir, &stage.name)?;
             checkpoint_s += clock.elapsed().as_secs_f64();
             saved_at_steps = trainer.env_steps();
         }
     }
     let last_save = Instant::now();
-    save_progress(&mut trainer, &ckpt, &csv, &rows, &dir, &stage.name)?;
+    save_progress(&mut trainer, &senv, &ckpt, &csv, &rows, &dir, &stage.name)?;
     checkpoint_s += last_save.elapsed().as_secs_f64();
     if let Some(sel) = &mut selection {
         // The last actor, unless the loop has just evaluated it (a tie would not replace the best anyway).
@@ -204,6 +206,16 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     Ok(summary)
+}
+
+/// Restores the start balancer's failure rates from the checkpoint of `episodes` episodes; a missing or
+/// mismatched file (a kill between its write and the checkpoint's) restarts them, with a warning.
+fn restore_balance(senv: &mut StageEnv, ckpt: &Path, episodes: u64) {
+    if let Some(b) = senv.balancer_mut() {
+        if !b.restore(ckpt, episodes) {
+            tracing::warn!(episodes, "no start-balance rates saved with this checkpoint: they restart, so the run differs from an uninterrupted one");
+        }
+    }
 }
 
 /// Whether the loop writes a checkpoint after episode `episodes`, `steps_since_save` environment steps after
@@ -246,9 +258,13 @@ fn completed_without_checkpoint(resume: bool, dir: &Path, ckpt: &Path) -> Option
 /// Writes the CSV, then the checkpoint, then the policy, each atomically. A kill between any two leaves a CSV
 /// with at least the checkpoint's episodes; resume truncates it to them, so the rows and the policy come out
 /// as in an uninterrupted run.
-fn save_progress(trainer: &mut Trainer, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
+fn save_progress(trainer: &mut Trainer, senv: &StageEnv, ckpt: &Path, csv: &Path, rows: &[EpisodeLog], dir: &Path, stage: &str) -> Result<(), TrainStageError> {
     write_csv(csv, rows)?;
     fault_point("csv");
+    if let Some(b) = senv.balancer() {
+        std::fs::create_dir_all(ckpt).map_err(|source| StoreError::Io { path: ckpt.to_path_buf(), source })?;
+        write_atomic(&ckpt.join(BALANCE_FILE), serde_json::to_string(&b.state(trainer.episodes())).expect("json").as_bytes())?;
+    }
     trainer.save_checkpoint(ckpt, true)?;
     fault_point("checkpoint");
     trainer.agent().export_policy(&dir.join(POLICY_FILE))?;

@@ -94,3 +94,46 @@ pub fn force_abs_sum(sim: &Simulation) -> f64 {
     let arm: f64 = h.arm_actuator.iter().map(|&a| f[a].abs()).sum();
     arm + 0.5 * (f[h.finger_actuator[0]].abs() + f[h.finger_actuator[1]].abs())
 }
+
+impl Quantities {
+    /// Which way the object a stage carries points about the vertical, rad in (-pi, pi]: the bearing of the
+    /// nut's handle from the nut's centre, or the picked cube's yaw; `None` for the door, whose pose is
+    /// fixed to its frame. Start states are balanced over it (`training.start_balance`).
+    pub fn object_bearing(&self) -> Option<f64> {
+        match &self.objects {
+            Objects::Nut { nut, handle_pos, .. } => Some((handle_pos[1] - nut.pos[1]).atan2(handle_pos[0] - nut.pos[0])),
+            Objects::Stack { block, .. } => {
+                let [w, x, y, z] = block.quat;
+                Some((2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)))
+            }
+            Objects::Door { .. } => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pose(pos: [f64; 3], yaw: f64) -> Pose {
+        Pose { pos, quat: [(yaw / 2.0).cos(), 0.0, 0.0, (yaw / 2.0).sin()] }
+    }
+
+    fn with(objects: Objects) -> Quantities {
+        let ee = EndEffector { pos: [0.0; 3], quat: [1.0, 0.0, 0.0, 0.0], rpy: [0.0; 3], speed: 0.0 };
+        Quantities { ee, objects, scene: SceneFacts::default(), grasping: false, actuator_force_abs_sum: 0.0 }
+    }
+
+    #[test]
+    fn the_bearing_is_the_handles_direction_from_the_nut_or_the_cubes_yaw() {
+        let nut = Objects::Nut {
+            nut: pose([0.1, 0.2, 0.9], 0.0), nut_rpy: [0.0; 3], handle_pos: [0.1, 0.15, 0.9], peg_pos: [0.0; 3], nut_vel: [0.0; 3],
+        };
+        let b = with(nut).object_bearing().unwrap();
+        assert!((b + std::f64::consts::FRAC_PI_2).abs() < 1e-12, "handle straight along -y: {b}");
+        let stack = Objects::Stack { block: pose([0.0; 3], 2.5), base: pose([0.0; 3], 0.0) };
+        assert!((with(stack).object_bearing().unwrap() - 2.5).abs() < 1e-12);
+        let door = Objects::Door { handle_pos: [0.0; 3], door_pos: [0.0; 3], hinge: 0.0, latch: 0.0 };
+        assert_eq!(with(door).object_bearing(), None);
+    }
+}

@@ -1,0 +1,230 @@
+//! Start states drawn toward the ones a stage still fails (our extension; off by default). The pool's
+//! states are binned by which way the carried object points (`Quantities::object_bearing`: the nut's
+//! handle, the cube's yaw), each bin keeps a moving failure rate of the episodes started from it, and a
+//! share of the episodes start from a bin drawn in proportion to that rate. A square-nut assembly settles
+//! on part of the handle's headings and rarely samples its way to the rest; the bins carry over pool
+//! refreshes, since a heading is not tied to one state.
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// `training.start_balance`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartBalance {
+    /// Equal bins of the bearing over the full turn.
+    pub bins: usize,
+    /// Share of the episodes that start from a bin drawn by its failure rate, in [0, 1]; the others draw a
+    /// state uniformly, as without balancing.
+    pub share: f64,
+    /// Weight of each episode in its bin's moving failure rate, in (0, 1].
+    pub rate: f64,
+}
+
+impl StartBalance {
+    /// Checks the values; the error names the offending one.
+    ///
+    /// # Errors
+    /// A message for `training.start_balance`.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(2..=64).contains(&self.bins) {
+            return Err(format!("bins must be 2..=64, got {}", self.bins));
+        }
+        if !(0.0..=1.0).contains(&self.share) {
+            return Err(format!("share must be in [0, 1], got {}", self.share));
+        }
+        if !(self.rate > 0.0 && self.rate <= 1.0) {
+            return Err(format!("rate must be in (0, 1], got {}", self.rate));
+        }
+        Ok(())
+    }
+}
+
+/// The running failure rates and the current pool's bins.
+#[derive(Debug, Clone)]
+pub struct StartBalancer {
+    cfg: StartBalance,
+    /// Moving failure rate per bin (0.5 before any episode: an unseen bin weighs half a failing one).
+    failure: Vec<f64>,
+    /// The pool's state indices in each bin.
+    members: Vec<Vec<usize>>,
+    /// Each pool state's bin.
+    bin_of_state: Vec<usize>,
+    /// The bin the running episode started from.
+    current: Option<usize>,
+}
+
+/// What a checkpoint keeps of a balancer: its failure rates after `episodes` episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BalanceState {
+    pub episodes: u64,
+    pub failure: Vec<f64>,
+}
+
+/// File of a stage checkpoint holding the [`BalanceState`].
+pub const BALANCE_FILE: &str = "start_balance.json";
+
+impl StartBalancer {
+    pub fn new(cfg: StartBalance) -> Self {
+        Self { cfg, failure: vec![0.5; cfg.bins], members: vec![Vec::new(); cfg.bins], bin_of_state: Vec::new(), current: None }
+    }
+
+    /// The bin of a bearing (rad, any turn).
+    pub fn bin_of(&self, bearing: f64) -> usize {
+        let unit = (bearing + PI).rem_euclid(2.0 * PI) / (2.0 * PI);
+        ((unit * self.cfg.bins as f64) as usize).min(self.cfg.bins - 1)
+    }
+
+    /// Bins a new pool, whose state `i` has bearing `bearings[i]`.
+    pub fn assign(&mut self, bearings: &[f64]) {
+        self.members.iter_mut().for_each(Vec::clear);
+        self.bin_of_state = bearings.iter().map(|&b| self.bin_of(b)).collect();
+        for (i, &bin) in self.bin_of_state.iter().enumerate() {
+            self.members[bin].push(i);
+        }
+    }
+
+    /// The state an episode starts from, out of `pool_len`, drawn with `rng`.
+    pub fn pick(&mut self, rng: &mut ChaCha8Rng, pool_len: usize) -> usize {
+        let balanced = rng.gen::<f64>() < self.cfg.share;
+        let index = match self.failing_bin(rng).filter(|_| balanced) {
+            Some(bin) => self.members[bin][rng.gen_range(0..self.members[bin].len())],
+            None => rng.gen_range(0..pool_len),
+        };
+        self.current = self.bin_of_state.get(index).copied();
+        index
+    }
+
+    /// A bin with states, drawn in proportion to its failure rate (`None`: every such bin succeeds).
+    fn failing_bin(&self, rng: &mut ChaCha8Rng) -> Option<usize> {
+        let weight = |b: usize| if self.members[b].is_empty() { 0.0 } else { self.failure[b] };
+        let total: f64 = (0..self.cfg.bins).map(weight).sum();
+        if total <= 0.0 {
+            return None;
+        }
+        let mut u = rng.gen::<f64>() * total;
+        let drawn = (0..self.cfg.bins).filter(|&b| weight(b) > 0.0).find(|&b| {
+            u -= weight(b);
+            u < 0.0
+        });
+        // Rounding can leave u at 0 past the last bin: that bin.
+        drawn.or_else(|| (0..self.cfg.bins).rev().find(|&b| weight(b) > 0.0))
+    }
+
+    /// Counts the finished episode in its start's bin.
+    pub fn record(&mut self, success: bool) {
+        if let Some(b) = self.current.take() {
+            let failed = if success { 0.0 } else { 1.0 };
+            self.failure[b] += self.cfg.rate * (failed - self.failure[b]);
+        }
+    }
+
+    /// The moving failure rate of each bin.
+    pub fn failure(&self) -> &[f64] {
+        &self.failure
+    }
+
+    /// The state to checkpoint after `episodes` episodes.
+    pub fn state(&self, episodes: u64) -> BalanceState {
+        BalanceState { episodes, failure: self.failure.clone() }
+    }
+
+    /// Restores the rates a checkpoint of `episodes` episodes saved in `dir`; false (rates kept) when the
+    /// file is missing, unreadable, of another bin count or of another episode.
+    pub fn restore(&mut self, dir: &Path, episodes: u64) -> bool {
+        let saved = std::fs::read(dir.join(BALANCE_FILE)).ok().and_then(|b| serde_json::from_slice::<BalanceState>(&b).ok());
+        match saved {
+            Some(s) if s.episodes == episodes && s.failure.len() == self.cfg.bins => {
+                self.failure = s.failure;
+                true
+            }
+            _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn balancer(share: f64) -> StartBalancer {
+        StartBalancer::new(StartBalance { bins: 4, share, rate: 0.5 })
+    }
+
+    #[test]
+    fn bearings_fall_in_equal_bins_over_the_full_turn() {
+        let b = balancer(1.0);
+        assert_eq!(b.bin_of(-PI), 0);
+        assert_eq!(b.bin_of(-0.01), 1);
+        assert_eq!(b.bin_of(0.01), 2);
+        assert_eq!(b.bin_of(PI - 1e-9), 3);
+        assert_eq!(b.bin_of(PI), 0, "pi and -pi are one heading");
+        assert_eq!(b.bin_of(0.01 + 2.0 * PI), 2);
+    }
+
+    #[test]
+    fn the_failure_rate_moves_toward_each_outcome_by_the_rate() {
+        let mut b = balancer(1.0);
+        b.assign(&[-3.0, 3.0]);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let i = b.pick(&mut rng, 2);
+        let bin = b.bin_of([-3.0, 3.0][i]);
+        b.record(false);
+        assert_eq!(b.failure()[bin], 0.75, "0.5 + 0.5 * (1 - 0.5)");
+        b.current = Some(bin);
+        b.record(true);
+        assert_eq!(b.failure()[bin], 0.375, "0.75 + 0.5 * (0 - 0.75)");
+        b.record(false);
+        assert_eq!(b.failure()[bin], 0.375, "no episode running: nothing counted");
+    }
+
+    #[test]
+    fn balanced_starts_come_from_failing_bins_in_proportion_to_their_rate() {
+        let mut b = balancer(1.0);
+        // Bins 0 and 3 have states; bin 3 succeeds always, bin 0 never.
+        b.assign(&[-3.0, -2.9, 3.0, 2.9]);
+        b.failure = vec![1.0, 1.0, 1.0, 0.0];
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        assert!((0..200).all(|_| b.pick(&mut rng, 4) < 2), "only the failing bin is drawn");
+        b.failure = vec![0.25, 1.0, 1.0, 0.75];
+        let from_bin_0 = (0..4000).filter(|_| b.pick(&mut rng, 4) < 2).count();
+        assert!((900..1100).contains(&from_bin_0), "a quarter of the weight: {from_bin_0} of 4000");
+    }
+
+    #[test]
+    fn unbalanced_starts_stay_uniform_and_a_zero_share_never_balances() {
+        let mut b = balancer(0.0);
+        b.assign(&[-3.0, -2.9, 3.0, 2.9]);
+        b.failure = vec![1.0, 0.0, 0.0, 0.0];
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let from_bin_0 = (0..4000).filter(|_| b.pick(&mut rng, 4) < 2).count();
+        assert!((1850..2150).contains(&from_bin_0), "half the states, half the starts: {from_bin_0}");
+    }
+
+    #[test]
+    fn a_checkpointed_state_restores_only_for_its_own_episode_and_bin_count() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut b = balancer(1.0);
+        b.failure = vec![0.1, 0.2, 0.3, 0.4];
+        std::fs::write(dir.path().join(BALANCE_FILE), serde_json::to_vec(&b.state(40)).unwrap()).unwrap();
+        let mut fresh = balancer(1.0);
+        assert!(!fresh.restore(dir.path(), 60), "another episode's rates");
+        assert_eq!(fresh.failure(), &[0.5; 4]);
+        assert!(fresh.restore(dir.path(), 40));
+        assert_eq!(fresh.failure(), &[0.1, 0.2, 0.3, 0.4]);
+        let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5 });
+        assert!(!eight.restore(dir.path(), 40), "another bin count");
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let ok = StartBalance { bins: 8, share: 0.5, rate: 0.05 };
+        assert!(ok.validate().is_ok());
+        assert!(StartBalance { bins: 1, ..ok }.validate().unwrap_err().contains("bins"));
+        assert!(StartBalance { share: 1.5, ..ok }.validate().unwrap_err().contains("share"));
+        assert!(StartBalance { rate: 0.0, ..ok }.validate().unwrap_err().contains("rate"));
+    }
+}
