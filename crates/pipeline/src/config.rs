@@ -55,7 +55,7 @@ pub struct TrainingConfig {
     /// and far less on new ones (round-nut assembly: 98 % training, 82 % in the 4 x 500 evaluation).
     pub start_pool_refresh_episodes: usize,
     /// Draw a share of the episodes' start states toward the headings of the carried object the stage still
-    /// fails (`start_balance::StartBalance`: `{ bins, share, rate }`; our extension; default absent =
+    /// fails (`start_balance::StartBalance`: `{ bins, share, rate, weight }`; our extension; default absent =
     /// uniform over the pool, as in the paper). A first stage, which starts from fresh resets, ignores it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub start_balance: Option<crate::start_balance::StartBalance>,

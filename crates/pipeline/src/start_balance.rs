@@ -21,6 +21,31 @@ pub struct StartBalance {
     pub share: f64,
     /// Weight of each episode in its bin's moving failure rate, in (0, 1].
     pub rate: f64,
+    /// How a bin's failure rate f weighs its draw (default `failure`).
+    #[serde(default)]
+    pub weight: BalanceWeight,
+}
+
+/// A bin's weight in the balanced draws, from its moving failure rate f.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BalanceWeight {
+    /// f: the bins failed most.
+    #[default]
+    Failure,
+    /// 4 f (1 - f) + 0.05: the bins of intermediate success, where learning is under way, most (1 at f =
+    /// 0.5), a bin that always fails or always succeeds least (0.05), as goals of intermediate difficulty
+    /// are drawn in automatic curricula.
+    Frontier,
+}
+
+impl BalanceWeight {
+    fn of(self, failure: f64) -> f64 {
+        match self {
+            Self::Failure => failure,
+            Self::Frontier => 4.0 * failure * (1.0 - failure) + 0.05,
+        }
+    }
 }
 
 impl StartBalance {
@@ -99,7 +124,7 @@ impl StartBalancer {
 
     /// A bin with states, drawn in proportion to its failure rate (`None`: every such bin succeeds).
     fn failing_bin(&self, rng: &mut ChaCha8Rng) -> Option<usize> {
-        let weight = |b: usize| if self.members[b].is_empty() { 0.0 } else { self.failure[b] };
+        let weight = |b: usize| if self.members[b].is_empty() { 0.0 } else { self.cfg.weight.of(self.failure[b]) };
         let total: f64 = (0..self.cfg.bins).map(weight).sum();
         if total <= 0.0 {
             return None;
@@ -151,7 +176,7 @@ mod tests {
     use rand::SeedableRng;
 
     fn balancer(share: f64) -> StartBalancer {
-        StartBalancer::new(StartBalance { bins: 4, share, rate: 0.5 })
+        StartBalancer::new(StartBalance { bins: 4, share, rate: 0.5, weight: BalanceWeight::Failure })
     }
 
     #[test]
@@ -195,6 +220,18 @@ mod tests {
     }
 
     #[test]
+    fn frontier_draws_favour_bins_of_intermediate_success() {
+        let mut b = StartBalancer::new(StartBalance { bins: 4, share: 1.0, rate: 0.5, weight: BalanceWeight::Frontier });
+        // Bin 0 (states 0, 1) half fails: weight 1.05; bin 3 (states 2, 3) always fails: 0.05.
+        b.assign(&[-3.0, -2.9, 3.0, 2.9]);
+        b.failure = vec![0.5, 1.0, 1.0, 1.0];
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let from_bin_0 = (0..4000).filter(|_| b.pick(&mut rng, 4) < 2).count();
+        let expected = 4000.0 * 1.05 / 1.1;
+        assert!((from_bin_0 as f64 - expected).abs() < 100.0, "{from_bin_0} of 4000, expected about {expected:.0}");
+    }
+
+    #[test]
     fn unbalanced_starts_stay_uniform_and_a_zero_share_never_balances() {
         let mut b = balancer(0.0);
         b.assign(&[-3.0, -2.9, 3.0, 2.9]);
@@ -215,13 +252,13 @@ mod tests {
         assert_eq!(fresh.failure(), &[0.5; 4]);
         assert!(fresh.restore(dir.path(), 40));
         assert_eq!(fresh.failure(), &[0.1, 0.2, 0.3, 0.4]);
-        let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5 });
+        let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5, weight: BalanceWeight::Failure });
         assert!(!eight.restore(dir.path(), 40), "another bin count");
     }
 
     #[test]
     fn bad_settings_are_named() {
-        let ok = StartBalance { bins: 8, share: 0.5, rate: 0.05 };
+        let ok = StartBalance { bins: 8, share: 0.5, rate: 0.05, weight: BalanceWeight::Frontier };
         assert!(ok.validate().is_ok());
         assert!(StartBalance { bins: 1, ..ok }.validate().unwrap_err().contains("bins"));
         assert!(StartBalance { share: 1.5, ..ok }.validate().unwrap_err().contains("share"));
