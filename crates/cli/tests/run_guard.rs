@@ -191,6 +191,40 @@ fn a_kill_at_any_write_of_a_checkpoint_resumes_to_the_uninterrupted_rows_and_pol
 }
 
 #[test]
+fn a_kill_between_the_start_balance_and_the_checkpoint_resumes_with_the_checkpoints_rates() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A second reach from a pool of 3 hand-overs, its starts balanced over the cube's yaw.
+    let later = "\n[[chains.stack]]\nname = \"reach-again\"\ngripper = \"open\"\nepisodes = 6\n[chains.stack.skill]\nkind = \"reach\"\ntarget = \"base-block\"\nk = [-2.0, -2.0, -1.0]\nsuccess_sq = [1.25e-4, 1.25e-4, 1.75e-4]\n";
+    let training = "start_pool_size = 3\nstart_balance = { bins = 64, share = 1.0, rate = 0.5 }";
+    let config = common::TINY.replacen("success_sq = [1.25e-4, 1.25e-4, 1.75e-4]", "success_sq = [10.0, 10.0, 10.0]", 1).replace("early_stop_window = 50", training) + later;
+    let stage = |run: &Path, extra: &[&str], kill: Option<&str>| {
+        let mut args = vec!["--stage", "reach-again", "--episodes", "6"];
+        args.extend_from_slice(extra);
+        let cfg = tmp.path().join("cfg.toml");
+        std::fs::write(&cfg, &config).unwrap();
+        let (cfg, out) = (cfg.to_string_lossy().to_string(), run.to_string_lossy().to_string());
+        let mut cmd = Command::new(BIN);
+        cmd.args(["train", "stack", "--config", &cfg, "--out", &out, "--seed", "5"]).args(&args);
+        if let Some(k) = kill {
+            cmd.env("SKILLCHAIN_TEST_KILL_AFTER", k);
+        }
+        let o = cmd.output().unwrap();
+        (o.status.success(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
+    for run in [&whole, &killed] {
+        assert!(train(tmp.path(), &config, run, &["--stage", "reach"]).0);
+    }
+    assert!(stage(&whole, &[], None).0);
+    let (ok, _) = stage(&killed, &[], Some("balance:2"));
+    assert!(!ok, "killed after the second write of the rates, before its checkpoint");
+    let (ok, stderr) = stage(&killed, &["--resume"], None);
+    assert!(ok && !stderr.contains("no start-balance rates"), "the rates of the checkpoint it resumes from are kept: {stderr}");
+    let rows = |run: &Path| std::fs::read_to_string(run.join("reach-again/train.csv")).unwrap().lines().map(|l| l.split(',').enumerate().filter(|(i, _)| *i != 12).map(|(_, f)| f).collect::<Vec<_>>().join(",")).collect::<Vec<_>>();
+    assert_eq!(rows(&killed), rows(&whole));
+}
+
+#[test]
 fn set_overrides_reach_the_resolved_config_and_bad_ones_are_named() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");

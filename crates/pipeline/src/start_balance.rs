@@ -88,8 +88,21 @@ pub struct BalanceState {
     pub failure: Vec<f64>,
 }
 
-/// File of a stage checkpoint holding the [`BalanceState`].
+/// File of a stage checkpoint holding the last two [`BalanceState`]s. It is written before the checkpoint
+/// and keeps the one before, so that a kill between the two writes still finds the rates of the checkpoint
+/// it resumes from.
 pub const BALANCE_FILE: &str = "start_balance.json";
+
+/// The file's new contents: the latest of `saved` older than `now`, then `now`.
+pub fn balance_history(saved: Vec<BalanceState>, now: BalanceState) -> Vec<BalanceState> {
+    let before = saved.into_iter().filter(|s| s.episodes < now.episodes).max_by_key(|s| s.episodes);
+    before.into_iter().chain(std::iter::once(now)).collect()
+}
+
+/// The states saved in a checkpoint directory (none when missing or unreadable).
+pub fn read_balance_history(dir: &Path) -> Vec<BalanceState> {
+    std::fs::read(dir.join(BALANCE_FILE)).ok().and_then(|b| serde_json::from_slice(&b).ok()).unwrap_or_default()
+}
 
 impl StartBalancer {
     pub fn new(cfg: StartBalance) -> Self {
@@ -157,15 +170,15 @@ impl StartBalancer {
     }
 
     /// Restores the rates a checkpoint of `episodes` episodes saved in `dir`; false (rates kept) when the
-    /// file is missing, unreadable, of another bin count or of another episode.
+    /// file is missing or unreadable or holds none of that episode and bin count.
     pub fn restore(&mut self, dir: &Path, episodes: u64) -> bool {
-        let saved = std::fs::read(dir.join(BALANCE_FILE)).ok().and_then(|b| serde_json::from_slice::<BalanceState>(&b).ok());
+        let saved = read_balance_history(dir).into_iter().find(|s| s.episodes == episodes && s.failure.len() == self.cfg.bins);
         match saved {
-            Some(s) if s.episodes == episodes && s.failure.len() == self.cfg.bins => {
+            Some(s) => {
                 self.failure = s.failure;
                 true
             }
-            _ => false,
+            None => false,
         }
     }
 }
@@ -246,14 +259,29 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut b = balancer(1.0);
         b.failure = vec![0.1, 0.2, 0.3, 0.4];
-        std::fs::write(dir.path().join(BALANCE_FILE), serde_json::to_vec(&b.state(40)).unwrap()).unwrap();
+        let at_20 = BalanceState { episodes: 20, failure: vec![0.9; 4] };
+        let history = balance_history(vec![at_20.clone()], b.state(40));
+        std::fs::write(dir.path().join(BALANCE_FILE), serde_json::to_vec(&history).unwrap()).unwrap();
         let mut fresh = balancer(1.0);
         assert!(!fresh.restore(dir.path(), 60), "another episode's rates");
         assert_eq!(fresh.failure(), &[0.5; 4]);
+        assert!(fresh.restore(dir.path(), 20), "the one before is kept, for a kill before the checkpoint");
+        assert_eq!(fresh.failure(), &[0.9; 4]);
         assert!(fresh.restore(dir.path(), 40));
         assert_eq!(fresh.failure(), &[0.1, 0.2, 0.3, 0.4]);
         let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5, weight: BalanceWeight::Failure });
         assert!(!eight.restore(dir.path(), 40), "another bin count");
+    }
+
+    #[test]
+    fn the_history_keeps_the_latest_older_state_and_the_new_one() {
+        let at = |episodes| BalanceState { episodes, failure: vec![episodes as f64] };
+        let kept: Vec<u64> = balance_history(vec![at(20), at(40)], at(60)).iter().map(|s| s.episodes).collect();
+        assert_eq!(kept, [40, 60]);
+        // A resume from 40 after a kill that left 60's rates: 60 is dropped, 40 kept.
+        let kept: Vec<u64> = balance_history(vec![at(40), at(60)], at(60)).iter().map(|s| s.episodes).collect();
+        assert_eq!(kept, [40, 60]);
+        assert_eq!(balance_history(Vec::new(), at(20)).len(), 1);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use crate::curves::{write_csv, read_csv, EpisodeLog, MovingStats};
 use crate::plot::plot_stage_curves;
 use crate::stage_env::StageEnv;
 use crate::selection::Selection;
-use crate::start_balance::BALANCE_FILE;
+use crate::start_balance::{balance_history, read_balance_history, BALANCE_FILE};
 use crate::store::{stage_dir, write_atomic, StoreError, POLICY_FILE};
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{Env, Policy, Trainer};
@@ -208,8 +208,8 @@ pub fn train_stage(req: &TrainRequest<'_>, progress: &mut dyn FnMut(&EpisodeLog,
     Ok(summary)
 }
 
-/// Restores the start balancer's failure rates from the checkpoint of `episodes` episodes; a missing or
-/// mismatched file (a kill between its write and the checkpoint's) restarts them, with a warning.
+/// Restores the start balancer's failure rates from the checkpoint of `episodes` episodes; without them (a
+/// checkpoint written before balancing was on) they restart, with a warning.
 fn restore_balance(senv: &mut StageEnv, ckpt: &Path, episodes: u64) {
     if let Some(b) = senv.balancer_mut() {
         if !b.restore(ckpt, episodes) {
@@ -263,7 +263,9 @@ fn save_progress(trainer: &mut Trainer, senv: &StageEnv, ckpt: &Path, csv: &Path
     fault_point("csv");
     if let Some(b) = senv.balancer() {
         std::fs::create_dir_all(ckpt).map_err(|source| StoreError::Io { path: ckpt.to_path_buf(), source })?;
-        write_atomic(&ckpt.join(BALANCE_FILE), serde_json::to_string(&b.state(trainer.episodes())).expect("json").as_bytes())?;
+        let history = balance_history(read_balance_history(ckpt), b.state(trainer.episodes()));
+        write_atomic(&ckpt.join(BALANCE_FILE), serde_json::to_string(&history).expect("json").as_bytes())?;
+        fault_point("balance");
     }
     trainer.save_checkpoint(ckpt, true)?;
     fault_point("checkpoint");
@@ -276,8 +278,8 @@ fn save_progress(trainer: &mut Trainer, senv: &StageEnv, ckpt: &Path, csv: &Path
 }
 
 /// Test hook for the kill-point tests: with `SKILLCHAIN_TEST_KILL_AFTER=<point>:<n>` in the environment the
-/// process aborts (as a kill -9 would end it) right after the `n`-th write of `point` ("csv", "checkpoint",
-/// "policy"). Unset, this is one failed environment lookup per checkpoint.
+/// process aborts (as a kill -9 would end it) right after the `n`-th write of `point` ("csv", "balance",
+/// "checkpoint", "policy"). Unset, this is one failed environment lookup per checkpoint.
 fn fault_point(point: &str) {
     use std::sync::atomic::{AtomicUsize, Ordering};
     static SEEN: AtomicUsize = AtomicUsize::new(0);
