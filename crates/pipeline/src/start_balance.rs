@@ -24,6 +24,14 @@ pub struct StartBalance {
     /// How a bin's failure rate f weighs its draw (default `failure`).
     #[serde(default)]
     pub weight: BalanceWeight,
+    /// The least weight of a bin under `weight = "frontier"` (one that always fails or always succeeds), in
+    /// [0, 1]; default 0.05.
+    #[serde(default = "default_floor")]
+    pub floor: f64,
+}
+
+fn default_floor() -> f64 {
+    0.05
 }
 
 /// A bin's weight in the balanced draws, from its moving failure rate f.
@@ -33,17 +41,17 @@ pub enum BalanceWeight {
     /// f: the bins failed most.
     #[default]
     Failure,
-    /// 4 f (1 - f) + 0.05: the bins of intermediate success, where learning is under way, most (1 at f =
-    /// 0.5), a bin that always fails or always succeeds least (0.05), as goals of intermediate difficulty
-    /// are drawn in automatic curricula.
+    /// 4 f (1 - f) + floor: the bins of intermediate success, where learning is under way, most (1 + floor
+    /// at f = 0.5), a bin that always fails or always succeeds least (`floor`), as goals of intermediate
+    /// difficulty are drawn in automatic curricula.
     Frontier,
 }
 
 impl BalanceWeight {
-    fn of(self, failure: f64) -> f64 {
+    fn of(self, failure: f64, floor: f64) -> f64 {
         match self {
             Self::Failure => failure,
-            Self::Frontier => 4.0 * failure * (1.0 - failure) + 0.05,
+            Self::Frontier => 4.0 * failure * (1.0 - failure) + floor,
         }
     }
 }
@@ -62,6 +70,9 @@ impl StartBalance {
         }
         if !(self.rate > 0.0 && self.rate <= 1.0) {
             return Err(format!("rate must be in (0, 1], got {}", self.rate));
+        }
+        if !(0.0..=1.0).contains(&self.floor) {
+            return Err(format!("floor must be in [0, 1], got {}", self.floor));
         }
         Ok(())
     }
@@ -137,7 +148,7 @@ impl StartBalancer {
 
     /// A bin with states, drawn in proportion to its failure rate (`None`: every such bin succeeds).
     fn failing_bin(&self, rng: &mut ChaCha8Rng) -> Option<usize> {
-        let weight = |b: usize| if self.members[b].is_empty() { 0.0 } else { self.cfg.weight.of(self.failure[b]) };
+        let weight = |b: usize| if self.members[b].is_empty() { 0.0 } else { self.cfg.weight.of(self.failure[b], self.cfg.floor) };
         let total: f64 = (0..self.cfg.bins).map(weight).sum();
         if total <= 0.0 {
             return None;
@@ -189,7 +200,7 @@ mod tests {
     use rand::SeedableRng;
 
     fn balancer(share: f64) -> StartBalancer {
-        StartBalancer::new(StartBalance { bins: 4, share, rate: 0.5, weight: BalanceWeight::Failure })
+        StartBalancer::new(StartBalance { bins: 4, share, rate: 0.5, weight: BalanceWeight::Failure, floor: 0.05 })
     }
 
     #[test]
@@ -234,14 +245,17 @@ mod tests {
 
     #[test]
     fn frontier_draws_favour_bins_of_intermediate_success() {
-        let mut b = StartBalancer::new(StartBalance { bins: 4, share: 1.0, rate: 0.5, weight: BalanceWeight::Frontier });
-        // Bin 0 (states 0, 1) half fails: weight 1.05; bin 3 (states 2, 3) always fails: 0.05.
-        b.assign(&[-3.0, -2.9, 3.0, 2.9]);
-        b.failure = vec![0.5, 1.0, 1.0, 1.0];
-        let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let from_bin_0 = (0..4000).filter(|_| b.pick(&mut rng, 4) < 2).count();
-        let expected = 4000.0 * 1.05 / 1.1;
-        assert!((from_bin_0 as f64 - expected).abs() < 100.0, "{from_bin_0} of 4000, expected about {expected:.0}");
+        for (floor, expected_share) in [(0.05, 1.05 / 1.1), (0.5, 1.5 / 2.0)] {
+            let cfg = StartBalance { bins: 4, share: 1.0, rate: 0.5, weight: BalanceWeight::Frontier, floor };
+            let mut b = StartBalancer::new(cfg);
+            // Bin 0 (states 0, 1) half fails: weight 1 + floor; bin 3 (states 2, 3) always fails: floor.
+            b.assign(&[-3.0, -2.9, 3.0, 2.9]);
+            b.failure = vec![0.5, 1.0, 1.0, 1.0];
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let from_bin_0 = (0..4000).filter(|_| b.pick(&mut rng, 4) < 2).count();
+            let expected = 4000.0 * expected_share;
+            assert!((from_bin_0 as f64 - expected).abs() < 100.0, "floor {floor}: {from_bin_0} of 4000, expected about {expected:.0}");
+        }
     }
 
     #[test]
@@ -269,7 +283,7 @@ mod tests {
         assert_eq!(fresh.failure(), &[0.9; 4]);
         assert!(fresh.restore(dir.path(), 40));
         assert_eq!(fresh.failure(), &[0.1, 0.2, 0.3, 0.4]);
-        let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5, weight: BalanceWeight::Failure });
+        let mut eight = StartBalancer::new(StartBalance { bins: 8, share: 1.0, rate: 0.5, weight: BalanceWeight::Failure, floor: 0.05 });
         assert!(!eight.restore(dir.path(), 40), "another bin count");
     }
 
@@ -286,10 +300,12 @@ mod tests {
 
     #[test]
     fn bad_settings_are_named() {
-        let ok = StartBalance { bins: 8, share: 0.5, rate: 0.05, weight: BalanceWeight::Frontier };
+        let ok = StartBalance { bins: 8, share: 0.5, rate: 0.05, weight: BalanceWeight::Frontier, floor: 0.05 };
         assert!(ok.validate().is_ok());
         assert!(StartBalance { bins: 1, ..ok }.validate().unwrap_err().contains("bins"));
         assert!(StartBalance { share: 1.5, ..ok }.validate().unwrap_err().contains("share"));
         assert!(StartBalance { rate: 0.0, ..ok }.validate().unwrap_err().contains("rate"));
+        assert!(StartBalance { floor: -0.1, ..ok }.validate().unwrap_err().contains("floor"));
+        assert!(StartBalance { floor: f64::NAN, ..ok }.validate().unwrap_err().contains("floor"));
     }
 }

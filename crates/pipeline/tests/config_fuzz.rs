@@ -7,7 +7,7 @@ use skillchain_pipeline::config_merge::with_overrides;
 const KEYS: &[&str] = &[
     "sac.gamma", "sac.tau", "sac.batch", "sac.hidden", "sac.buffer_size", "sac.learning_starts", "sac.threads", "sac.actor_lr",
     "sac.entropy.auto.initial_alpha", "sac.entropy.fixed.alpha", "sac.log_std_max", "training.horizon", "training.early_stop_success",
-    "training.early_stop_window", "training.checkpoint_every_episodes", "training.start_balance.bins", "training.start_balance.share", "training.select_every_episodes", "training.energy_weight",
+    "training.early_stop_window", "training.checkpoint_every_episodes", "training.start_balance.bins", "training.start_balance.share", "training.start_balance.floor", "training.select_every_episodes", "training.energy_weight",
     "env.difference_scale", "env.init_noise_std", "env.substeps", "chains.door.reach.episodes", "chains.door.reach.skill.k",
     "chains.door.reach.skill.k_distance", "chains.stack.grasp.skill.close_steps", "chains.nut-round.assemble.skill.offset",
     "chains.nut_square.put.skill.xy_tolerance", "chains.door.knock.episodes", "sac.gama", "training", "chains.replace",
