@@ -26,7 +26,7 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "grasp", 0.8),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "chain", 0.7),
-    // Seed 3 of the square nut's paper recipe (4 x 500: assembly 64.94 %, chain 64.00 %); the smoke
+    // Seed 2 of the square nut's paper recipe (4 x 500: assembly 74.95 %, chain 73.50 %); the smoke
     // episodes score 1.0 at every stage but the assembly (0.7) and the chain (0.7).
     ("nut-square", "reach-above", 0.9),
     ("nut-square", "align", 0.9),
