@@ -26,15 +26,15 @@ const PAPER_FLOORS: &[(&str, &str, f64)] = &[
     ("nut-round", "grasp", 0.8),
     ("nut-round", "assemble", 0.8),
     ("nut-round", "chain", 0.7),
-    // Seed 2 of the square nut's paper recipe (4 x 500: assembly 74.95 %, chain 73.50 %); the smoke
-    // episodes score 1.0 at every stage but the assembly (0.7) and the chain (0.7).
+    // Seed 2 of the square nut's paper recipe (4 x 500: assembly 81.73 %, chain 80.15 %); the smoke
+    // episodes score 1.0 at every stage but the assembly (0.9) and the chain (0.9).
     ("nut-square", "reach-above", 0.9),
     ("nut-square", "align", 0.9),
     ("nut-square", "reach-handle", 0.9),
     ("nut-square", "grasp", 0.9),
-    ("nut-square", "assemble", 0.4),
+    ("nut-square", "assemble", 0.6),
     ("nut-square", "put", 0.9),
-    ("nut-square", "chain", 0.4),
+    ("nut-square", "chain", 0.6),
 ];
 
 /// Assisted policies: (task, stage, floor on its success rate over the smoke episodes); "chain" is the full chain, "grasp",
