@@ -86,6 +86,10 @@ pub struct TrainingConfig {
     /// later actor can replace it (a tie keeps the earlier one), so the shipped policy is the same as when
     /// training on to the budget, at a fraction of the time.
     pub select_stop_when_perfect: bool,
+    /// Threads that share the held-out episodes of a selection evaluation, each with its own scene
+    /// (default 0 = one per core). The trainer waits while they run; the score does not depend on the
+    /// count, since every held-out episode starts from its own restored state.
+    pub select_threads: usize,
 }
 
 /// How far past a stage its selection evaluation runs the chain (`training.select_scope`).
@@ -127,6 +131,7 @@ impl Default for TrainingConfig {
             select_episodes: 50,
             select_scope: SelectScope::Stage,
             select_stop_when_perfect: false,
+            select_threads: 0,
         }
     }
 }

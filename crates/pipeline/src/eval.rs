@@ -9,7 +9,7 @@
 //! those per stage). With a stage's `retry`, stage rates count each stage's first run and the chain its
 //! last pass; the report counts the returns per stage and the chains they saved per trial.
 use crate::config::RunConfig;
-use crate::rollout::{passed, run_chain, ChainRun, StageLimits};
+use crate::rollout::{passed, run_chain, ChainPolicies, ChainRun, StageLimits};
 use crate::store::{load_trained_prefix, StoreError};
 use serde::Serialize;
 use skillchain_sim::SimError;
@@ -32,6 +32,10 @@ pub struct EvalRequest<'a> {
     pub stochastic: bool,
     /// The recipe the policies were trained with, if known (reported as is).
     pub recipe: Option<&'a str>,
+    /// Threads sharing the episodes, each with its own scene (0 = one per core). The report does not
+    /// depend on it: every episode starts from its own seeded reset. A stochastic evaluation runs on one
+    /// thread (its policies' noise streams run on from episode to episode).
+    pub threads: usize,
 }
 
 /// Success rates of one stage (or the chain) per trial, in [0, 1].
@@ -184,6 +188,41 @@ pub fn eval_seed(master: u64, trial: usize, episode: usize) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Episodes each thread runs between two progress reports.
+const EPISODES_PER_THREAD_BATCH: usize = 16;
+
+/// One evaluating thread's scene and its copies of the policies.
+struct EvalWorker {
+    env: TaskEnv,
+    policies: ChainPolicies,
+}
+
+/// The chain runs of `batch` ((trial, episode) pairs) in its order, shared out in contiguous runs.
+fn run_batch(workers: &mut [EvalWorker], batch: &[(usize, usize)], req: &EvalRequest<'_>, n: usize, limits: StageLimits) -> Result<Vec<ChainRun>, SimError> {
+    let stages = req.cfg.chains.of(req.task);
+    let per_thread = batch.len().div_ceil(workers.len()).max(1);
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = workers
+            .iter_mut()
+            .zip(batch.chunks(per_thread))
+            .map(|(w, episodes)| {
+                scope.spawn(move || {
+                    let run = |&(trial, e): &(usize, usize)| {
+                        w.env.reset(eval_seed(req.seed, trial, e));
+                        run_chain(&mut w.env, stages, &mut w.policies, n, limits, &mut |_, _, _| {})
+                    };
+                    episodes.iter().map(run).collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .collect();
+        let mut out = Vec::with_capacity(batch.len());
+        for run in runs {
+            out.extend(run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))?);
+        }
+        Ok(out)
+    })
+}
+
 fn mean(v: &[f64]) -> f64 {
     if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
 }
@@ -194,25 +233,28 @@ fn mean(v: &[f64]) -> f64 {
 /// Missing or corrupt policies, simulation failures.
 pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Result<EvalReport, EvalError> {
     let stages = req.cfg.chains.of(req.task);
-    let (n, mut policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
-    let mut env = TaskEnv::new(req.task, req.cfg.env.clone())?;
+    let (n, policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
+    let threads = if req.stochastic { 1 } else { crate::selection::evaluator_count(req.threads, req.trials * req.episodes) };
+    let mut workers = Vec::with_capacity(threads);
+    for _ in 0..threads {
+        workers.push(EvalWorker { env: TaskEnv::new(req.task, req.cfg.env.clone())?, policies: policies.clone() });
+    }
     let mut tally = Tally::new(stages.len(), req.trials);
     let mut failures = FailureLog::default();
     let (mut chain, mut saved) = (vec![0u64; req.trials], vec![0u64; req.trials]);
     let mut unstable = 0;
     let limits = StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) };
-    for trial in 0..req.trials {
-        for e in 0..req.episodes {
-            env.reset(eval_seed(req.seed, trial, e));
-            let run = run_chain(&mut env, stages, &mut policies, n, limits, &mut |_, _, _| {})?;
+    let episodes: Vec<(usize, usize)> = (0..req.trials).flat_map(|t| (0..req.episodes).map(move |e| (t, e))).collect();
+    for batch in episodes.chunks(threads * EPISODES_PER_THREAD_BATCH) {
+        for (&(trial, _), run) in batch.iter().zip(run_batch(&mut workers, batch, req, n, limits)?) {
             tally.record(trial, stages, &run);
             failures.record(stages, &run);
             unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));
             let chain_ok = n == stages.len() && run.passed(stages, n);
             chain[trial] += u64::from(chain_ok);
             saved[trial] += u64::from(chain_ok && !run.retried.is_empty());
-            progress(trial * req.episodes + e + 1);
         }
+        progress(batch.last().map_or(0, |&(t, e)| t * req.episodes + e + 1));
     }
     let rate = |s: u64, a: u64| if a == 0 { 0.0 } else { s as f64 / a as f64 };
     let stage_rates = stages

@@ -3,14 +3,14 @@
 //! states and the best-scoring actor is kept, as Stable-Baselines3's `EvalCallback` keeps `best_model`:
 //! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
 use crate::config::SelectScope;
-use crate::rollout::{passed, run_learned, run_stage, ChainPolicies, StageLimits};
+use crate::rollout::{passed, run_learned, run_stage, ChainPolicies, StageLimits, StageOutcome};
 use crate::store::{load_policies, write_atomic, POLICY_FILE};
 use crate::stage_request::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use skillchain_rl::{Policy, Trainer};
-use skillchain_sim::SimState;
+use skillchain_sim::{SimError, SimState};
 use skillchain_tasks::chains::StageConfig;
 use skillchain_tasks::TaskEnv;
 use std::path::Path;
@@ -34,13 +34,81 @@ pub struct SelectionRecord {
     pub success_rate: f64,
 }
 
+/// One evaluating thread's scene and its copies of the later stages' policies.
+pub struct Evaluator {
+    pub env: TaskEnv,
+    pub follower_policies: ChainPolicies,
+}
+
+/// How one held-out episode ended: the stage's own outcome, and whether the stages after it
+/// (`training.select_scope`) passed too.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HeldOutEpisode {
+    pub stage: StageOutcome,
+    pub success: bool,
+}
+
+/// Runs `policy` (acting with its mean, `limits`) from every held-out state and then `followers`, the
+/// states split into contiguous runs, one per evaluator, each on its own thread. Every episode starts by
+/// restoring its state, so the outcomes do not depend on how many evaluators share them.
+///
+/// # Errors
+/// Simulation failures other than instability (an unstable episode counts as a failure).
+pub fn held_out_episodes(
+    evaluators: &mut [Evaluator],
+    states: &[SimState],
+    stage: &StageConfig,
+    followers: &[StageConfig],
+    policy: &Policy,
+    limits: StageLimits,
+) -> Result<Vec<HeldOutEpisode>, SimError> {
+    let per_thread = states.len().div_ceil(evaluators.len().max(1)).max(1);
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = evaluators
+            .iter_mut()
+            .zip(states.chunks(per_thread))
+            .map(|(evaluator, states)| {
+                let mut policy = policy.clone();
+                scope.spawn(move || states.iter().map(|state| evaluator.episode(state, stage, followers, &mut policy, limits)).collect::<Result<Vec<_>, _>>())
+            })
+            .collect();
+        let mut episodes = Vec::with_capacity(states.len());
+        for run in runs {
+            episodes.extend(run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))?);
+        }
+        Ok(episodes)
+    })
+}
+
+impl Evaluator {
+    fn episode(&mut self, state: &SimState, stage: &StageConfig, followers: &[StageConfig], policy: &mut Policy, limits: StageLimits) -> Result<HeldOutEpisode, SimError> {
+        self.env.restore(state)?;
+        let outcome = run_learned(&mut self.env, stage, policy, limits, &mut |_, _| {})?;
+        let mut success = outcome.success;
+        for (follower, policy) in followers.iter().zip(&mut self.follower_policies) {
+            if !success {
+                break;
+            }
+            let after = run_stage(&mut self.env, follower, policy.as_mut(), limits, &mut |_, _| {})?;
+            success = passed(follower, &after);
+        }
+        Ok(HeldOutEpisode { stage: outcome, success })
+    }
+}
+
+/// The threads of a selection evaluation: `training.select_threads`, 0 = one per core, never more than
+/// the held-out episodes.
+pub fn evaluator_count(select_threads: usize, episodes: usize) -> usize {
+    let threads = if select_threads == 0 { std::thread::available_parallelism().map_or(1, std::num::NonZero::get) } else { select_threads };
+    threads.min(episodes).max(1)
+}
+
 /// Held-out start states and the running best of one stage's training.
 pub struct Selection {
-    env: TaskEnv,
+    evaluators: Vec<Evaluator>,
     stage: StageConfig,
-    /// The stages run after the stage's own success (`training.select_scope`), with their policies.
+    /// The stages run after the stage's own success (`training.select_scope`).
     followers: Vec<StageConfig>,
-    follower_policies: ChainPolicies,
     states: Vec<SimState>,
     limits: StageLimits,
     pub best: Option<SelectionRecord>,
@@ -75,29 +143,22 @@ impl Selection {
             SelectScope::Chain => chain[k + 1..].to_vec(),
         };
         let follower_policies = load_policies(req.run_dir, req.task, &followers, followers.len(), seed)?;
-        Ok(Some(Self { env, stage: chain[k].clone(), followers, follower_policies, states, limits: StageLimits::of(t), best }))
+        let mut evaluators = vec![Evaluator { env, follower_policies }];
+        for _ in 1..evaluator_count(t.select_threads, states.len()) {
+            let env = TaskEnv::new(req.task, req.cfg.env.clone())?;
+            evaluators.push(Evaluator { env, follower_policies: evaluators[0].follower_policies.clone() });
+        }
+        Ok(Some(Self { evaluators, stage: chain[k].clone(), followers, states, limits: StageLimits::of(t), best }))
     }
 
     /// Success rate of `policy` from every held-out state, acting with its mean (and, when configured, with
-    /// the stages after it passing too, `rollout::passed`).
+    /// the stages after it passing too, `rollout::passed`), on `training.select_threads` threads.
     ///
     /// # Errors
     /// Simulation failures other than instability (an unstable episode counts as a failure).
-    pub fn success_rate(&mut self, policy: &mut Policy) -> Result<f64, TrainStageError> {
-        let mut successes = 0usize;
-        for state in &self.states {
-            self.env.restore(state)?;
-            let mut success = run_learned(&mut self.env, &self.stage, policy, self.limits, &mut |_, _| {})?.success;
-            for (follower, policy) in self.followers.iter().zip(&mut self.follower_policies) {
-                if !success {
-                    break;
-                }
-                let outcome = run_stage(&mut self.env, follower, policy.as_mut(), self.limits, &mut |_, _| {})?;
-                success = passed(follower, &outcome);
-            }
-            successes += usize::from(success);
-        }
-        Ok(successes as f64 / self.states.len() as f64)
+    pub fn success_rate(&mut self, policy: &Policy) -> Result<f64, TrainStageError> {
+        let episodes = held_out_episodes(&mut self.evaluators, &self.states, &self.stage, &self.followers, policy, self.limits)?;
+        Ok(episodes.iter().filter(|e| e.success).count() as f64 / self.states.len() as f64)
     }
 
     /// Evaluates the trainer's current actor and keeps it as `best_policy.safetensors` (with
@@ -108,7 +169,7 @@ impl Selection {
     pub fn consider(&mut self, trainer: &Trainer, dir: &Path) -> Result<f64, TrainStageError> {
         let candidate = dir.join(CANDIDATE_FILE);
         trainer.agent().export_policy(&candidate)?;
-        let rate = self.success_rate(&mut Policy::load(&candidate, 0)?)?;
+        let rate = self.success_rate(&Policy::load(&candidate, 0)?)?;
         tracing::info!(stage = %self.stage.name, episode = trainer.episodes(), env_steps = trainer.env_steps(), rate, "deterministic evaluation");
         if self.best.is_none_or(|b| rate > b.success_rate) {
             let record = SelectionRecord { episode: trainer.episodes(), env_steps: trainer.env_steps(), success_rate: rate };

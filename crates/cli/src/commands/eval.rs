@@ -39,6 +39,9 @@ pub struct EvalArgs {
     /// Print the JSON report instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Threads sharing the episodes (default 0 = one per core; the report is the same for any count).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
     /// Override one config key, e.g. `--set sac.gamma=0.98` or `--set chains.door.reach.episodes=500`
     /// (repeatable; applied after the config or recipe).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -52,7 +55,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     if let Ok(failed) = std::fs::read_to_string(dir.join(skillchain_pipeline::store::FAILED_FILE)) {
         tracing::warn!(run = %dir.display(), %failed, "this run's training failed; its later stages are untrained (`train --resume` continues it)");
     }
-    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref() };
+    let req = EvalRequest { task: args.task, cfg: &cfg, policies_dir: &dir, trials: args.trials, episodes: args.episodes, seed: args.seed, stochastic: args.stochastic, recipe: recipe.as_deref(), threads: args.threads };
     if let Some(origins) = chain_origins(&cfg, args.task) {
         let stages: Vec<String> = origins.iter().map(|(name, o)| format!("{name} ({})", origin_name(o))).collect();
         tracing::info!("the {} chain differs from the default: {}", args.task, stages.join(", "));
