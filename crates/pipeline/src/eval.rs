@@ -197,32 +197,6 @@ struct EvalWorker {
     policies: ChainPolicies,
 }
 
-/// The chain runs of `batch` ((trial, episode) pairs) in its order, shared out in contiguous runs.
-fn run_batch(workers: &mut [EvalWorker], batch: &[(usize, usize)], req: &EvalRequest<'_>, n: usize, limits: StageLimits) -> Result<Vec<ChainRun>, SimError> {
-    let stages = req.cfg.chains.of(req.task);
-    let per_thread = batch.len().div_ceil(workers.len()).max(1);
-    std::thread::scope(|scope| {
-        let runs: Vec<_> = workers
-            .iter_mut()
-            .zip(batch.chunks(per_thread))
-            .map(|(w, episodes)| {
-                scope.spawn(move || {
-                    let run = |&(trial, e): &(usize, usize)| {
-                        w.env.reset(eval_seed(req.seed, trial, e));
-                        run_chain(&mut w.env, stages, &mut w.policies, n, limits, &mut |_, _, _| {})
-                    };
-                    episodes.iter().map(run).collect::<Result<Vec<_>, _>>()
-                })
-            })
-            .collect();
-        let mut out = Vec::with_capacity(batch.len());
-        for run in runs {
-            out.extend(run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))?);
-        }
-        Ok(out)
-    })
-}
-
 fn mean(v: &[f64]) -> f64 {
     if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
 }
@@ -234,19 +208,24 @@ fn mean(v: &[f64]) -> f64 {
 pub fn evaluate(req: &EvalRequest<'_>, progress: &mut dyn FnMut(usize)) -> Result<EvalReport, EvalError> {
     let stages = req.cfg.chains.of(req.task);
     let (n, policies) = load_trained_prefix(req.policies_dir, req.task, stages, req.seed)?;
-    let threads = if req.stochastic { 1 } else { crate::selection::evaluator_count(req.threads, req.trials * req.episodes) };
+    let threads = if req.stochastic { 1 } else { crate::shared_work::worker_count(req.threads, req.trials * req.episodes) };
     let mut workers = Vec::with_capacity(threads);
     for _ in 0..threads {
         workers.push(EvalWorker { env: TaskEnv::new(req.task, req.cfg.env.clone())?, policies: policies.clone() });
     }
+    let limits = StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) };
+    let lanes = crate::shared_work::lanes_for(threads);
+    let run = |w: &mut EvalWorker, &(trial, e): &(usize, usize)| {
+        w.env.reset(eval_seed(req.seed, trial, e));
+        run_chain(&mut w.env, stages, &mut w.policies, n, limits, &mut |_, _, _| {})
+    };
     let mut tally = Tally::new(stages.len(), req.trials);
     let mut failures = FailureLog::default();
     let (mut chain, mut saved) = (vec![0u64; req.trials], vec![0u64; req.trials]);
     let mut unstable = 0;
-    let limits = StageLimits { deterministic: !req.stochastic, ..StageLimits::of(&req.cfg.training) };
     let episodes: Vec<(usize, usize)> = (0..req.trials).flat_map(|t| (0..req.episodes).map(move |e| (t, e))).collect();
     for batch in episodes.chunks(threads * EPISODES_PER_THREAD_BATCH) {
-        for (&(trial, _), run) in batch.iter().zip(run_batch(&mut workers, batch, req, n, limits)?) {
+        for (&(trial, _), run) in batch.iter().zip(crate::shared_work::map_in_order(&lanes, &mut workers, batch, &run)?) {
             tally.record(trial, stages, &run);
             failures.record(stages, &run);
             unstable += u64::from(run.last.last().is_some_and(|o| o.unstable));

@@ -10,6 +10,7 @@ pub mod plot;
 pub mod recipe;
 pub mod rollout;
 pub mod selection;
+pub mod shared_work;
 pub mod stage_env;
 pub mod stage_request;
 pub mod start_balance;

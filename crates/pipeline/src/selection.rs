@@ -4,11 +4,13 @@
 //! SAC's deterministic success drifts far from its training (sampled) success between checkpoints.
 use crate::config::SelectScope;
 use crate::rollout::{passed, run_learned, run_stage, ChainPolicies, StageLimits, StageOutcome};
+use crate::shared_work::{lanes_for, map_in_order, worker_count};
 use crate::store::{load_policies, write_atomic, POLICY_FILE};
 use crate::stage_request::{stage_pool, TrainRequest, TrainStageError};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use skillchain_rl::lanes::Lanes;
 use skillchain_rl::{Policy, Trainer};
 use skillchain_sim::{SimError, SimState};
 use skillchain_tasks::chains::StageConfig;
@@ -49,12 +51,13 @@ pub struct HeldOutEpisode {
 }
 
 /// Runs `policy` (acting with its mean, `limits`) from every held-out state and then `followers`, the
-/// states split into contiguous runs, one per evaluator, each on its own thread. Every episode starts by
-/// restoring its state, so the outcomes do not depend on how many evaluators share them.
+/// states shared out to the evaluators on `lanes` (`shared_work`). Every episode starts by restoring its
+/// state, so the outcomes do not depend on how many evaluators share them.
 ///
 /// # Errors
 /// Simulation failures other than instability (an unstable episode counts as a failure).
 pub fn held_out_episodes(
+    lanes: &Lanes,
     evaluators: &mut [Evaluator],
     states: &[SimState],
     stage: &StageConfig,
@@ -62,22 +65,8 @@ pub fn held_out_episodes(
     policy: &Policy,
     limits: StageLimits,
 ) -> Result<Vec<HeldOutEpisode>, SimError> {
-    let per_thread = states.len().div_ceil(evaluators.len().max(1)).max(1);
-    std::thread::scope(|scope| {
-        let runs: Vec<_> = evaluators
-            .iter_mut()
-            .zip(states.chunks(per_thread))
-            .map(|(evaluator, states)| {
-                let mut policy = policy.clone();
-                scope.spawn(move || states.iter().map(|state| evaluator.episode(state, stage, followers, &mut policy, limits)).collect::<Result<Vec<_>, _>>())
-            })
-            .collect();
-        let mut episodes = Vec::with_capacity(states.len());
-        for run in runs {
-            episodes.extend(run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))?);
-        }
-        Ok(episodes)
-    })
+    let mut workers: Vec<(&mut Evaluator, Policy)> = evaluators.iter_mut().map(|e| (e, policy.clone())).collect();
+    map_in_order(lanes, &mut workers, states, &|(evaluator, policy), state| evaluator.episode(state, stage, followers, policy, limits))
 }
 
 impl Evaluator {
@@ -96,15 +85,9 @@ impl Evaluator {
     }
 }
 
-/// The threads of a selection evaluation: `training.select_threads`, 0 = one per core, never more than
-/// the held-out episodes.
-pub fn evaluator_count(select_threads: usize, episodes: usize) -> usize {
-    let threads = if select_threads == 0 { std::thread::available_parallelism().map_or(1, std::num::NonZero::get) } else { select_threads };
-    threads.min(episodes).max(1)
-}
-
 /// Held-out start states and the running best of one stage's training.
 pub struct Selection {
+    lanes: Lanes,
     evaluators: Vec<Evaluator>,
     stage: StageConfig,
     /// The stages run after the stage's own success (`training.select_scope`).
@@ -144,11 +127,11 @@ impl Selection {
         };
         let follower_policies = load_policies(req.run_dir, req.task, &followers, followers.len(), seed)?;
         let mut evaluators = vec![Evaluator { env, follower_policies }];
-        for _ in 1..evaluator_count(t.select_threads, states.len()) {
+        for _ in 1..worker_count(t.select_threads, states.len()) {
             let env = TaskEnv::new(req.task, req.cfg.env.clone())?;
             evaluators.push(Evaluator { env, follower_policies: evaluators[0].follower_policies.clone() });
         }
-        Ok(Some(Self { evaluators, stage: chain[k].clone(), followers, states, limits: StageLimits::of(t), best }))
+        Ok(Some(Self { lanes: lanes_for(evaluators.len()), evaluators, stage: chain[k].clone(), followers, states, limits: StageLimits::of(t), best }))
     }
 
     /// Success rate of `policy` from every held-out state, acting with its mean (and, when configured, with
@@ -157,7 +140,7 @@ impl Selection {
     /// # Errors
     /// Simulation failures other than instability (an unstable episode counts as a failure).
     pub fn success_rate(&mut self, policy: &Policy) -> Result<f64, TrainStageError> {
-        let episodes = held_out_episodes(&mut self.evaluators, &self.states, &self.stage, &self.followers, policy, self.limits)?;
+        let episodes = held_out_episodes(&self.lanes, &mut self.evaluators, &self.states, &self.stage, &self.followers, policy, self.limits)?;
         Ok(episodes.iter().filter(|e| e.success).count() as f64 / self.states.len() as f64)
     }
 

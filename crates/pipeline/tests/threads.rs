@@ -6,7 +6,8 @@ use skillchain_pipeline::config::RunConfig;
 use skillchain_pipeline::eval::{evaluate, EvalRequest};
 use skillchain_pipeline::recipe::Recipe;
 use skillchain_pipeline::rollout::StageLimits;
-use skillchain_pipeline::selection::{evaluator_count, held_out_episodes, Evaluator, HeldOutEpisode};
+use skillchain_pipeline::selection::{held_out_episodes, Evaluator, HeldOutEpisode};
+use skillchain_pipeline::shared_work::{lanes_for, worker_count};
 use skillchain_rl::Policy;
 use skillchain_sim::SimState;
 use skillchain_tasks::TaskEnv;
@@ -18,7 +19,7 @@ fn episodes_with(evaluators: usize, recipe: &Recipe, states: &[SimState], policy
         .map(|_| Evaluator { env: TaskEnv::new(recipe.task, plan.env.clone()).unwrap(), follower_policies: vec![None] })
         .collect();
     let stages = recipe.stages();
-    held_out_episodes(&mut evaluators, states, &stages[0], &stages[1..2], policy, StageLimits::of(&plan.training)).unwrap()
+    held_out_episodes(&lanes_for(evaluators.len()), &mut evaluators, states, &stages[0], &stages[1..2], policy, StageLimits::of(&plan.training)).unwrap()
 }
 
 /// The shipped door reach, then the scripted grasp, from 12 fresh resets: one scene for all (each
@@ -44,12 +45,12 @@ fn held_out_episodes_do_not_depend_on_the_number_of_threads() {
 }
 
 #[test]
-fn evaluator_count_follows_the_setting_and_never_exceeds_the_episodes() {
-    assert_eq!(evaluator_count(3, 200), 3);
-    assert_eq!(evaluator_count(4, 2), 2);
-    assert_eq!(evaluator_count(1, 0), 1);
+fn worker_count_follows_the_setting_and_never_exceeds_the_episodes() {
+    assert_eq!(worker_count(3, 200), 3);
+    assert_eq!(worker_count(4, 2), 2);
+    assert_eq!(worker_count(1, 0), 1);
     let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
-    assert_eq!(evaluator_count(0, 10_000), cores);
+    assert_eq!(worker_count(0, 10_000), cores);
 }
 
 /// The shipped door chain cut to 12-step stages (so that some reaches fail), 2 trials x 9 episodes: one
